@@ -1,0 +1,6 @@
+file(GLOB PFC_BENCHMARKS CONFIGURE_DEPENDS bench_*.cpp)
+foreach(src ${PFC_BENCHMARKS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pfc_coupler pfc_client benchmark::benchmark CLI11::CLI11)
+endforeach()

@@ -1,0 +1,47 @@
+# Finds OpenFOAM v1912: Debian's libraries (libopenfoam, in /usr/lib) and the
+# headers unpacked from Debian's source package by scripts/install-deps
+# (Debian ships no OpenFOAM headers). Defines OpenFOAM_FOUND, OpenFOAM_VERSION,
+# OpenFOAM_LIBRARY_DIR, OpenFOAM_SOURCE_DIR (the unpacked tree with src/*/lnInclude),
+# OpenFOAM_MISSING, and the function openfoam_add_application(target sources... LIBS libs...).
+set(OpenFOAM_SOURCE_DIR "$ENV{PFC_DEPS}/openfoam-1912" CACHE PATH "Unpacked OpenFOAM v1912 source tree (headers)")
+if(NOT EXISTS "${OpenFOAM_SOURCE_DIR}/src/OpenFOAM/lnInclude")
+  set(OpenFOAM_SOURCE_DIR "/opt/pfc-deps/openfoam-1912" CACHE PATH "" FORCE)
+endif()
+find_library(OpenFOAM_CORE_LIBRARY NAMES OpenFOAM PATHS /usr/lib /usr/lib/openfoam NO_DEFAULT_PATH)
+set(OpenFOAM_MISSING "")
+if(NOT OpenFOAM_CORE_LIBRARY)
+  list(APPEND OpenFOAM_MISSING "libOpenFOAM.so (Debian: libopenfoam)")
+else()
+  get_filename_component(OpenFOAM_LIBRARY_DIR "${OpenFOAM_CORE_LIBRARY}" DIRECTORY)
+endif()
+if(NOT EXISTS "${OpenFOAM_SOURCE_DIR}/src/OpenFOAM/lnInclude/fvCFD.H" AND
+   NOT EXISTS "${OpenFOAM_SOURCE_DIR}/src/finiteVolume/lnInclude/fvCFD.H")
+  list(APPEND OpenFOAM_MISSING "headers in ${OpenFOAM_SOURCE_DIR}/src/*/lnInclude (from Debian's openfoam source package)")
+endif()
+if(NOT EXISTS /usr/share/openfoam/etc/bashrc)
+  list(APPEND OpenFOAM_MISSING "/usr/share/openfoam/etc/bashrc (Debian: openfoam)")
+endif()
+if(OpenFOAM_MISSING STREQUAL "")
+  set(OpenFOAM_FOUND TRUE)
+  set(OpenFOAM_VERSION 1912)
+else()
+  set(OpenFOAM_FOUND FALSE)
+  string(REPLACE ";" ", " OpenFOAM_MISSING "${OpenFOAM_MISSING}")
+endif()
+
+# Compile flags that must match Debian's binary build (double precision, 32-bit labels).
+set(OpenFOAM_DEFINITIONS OPENFOAM=1912 WM_DP WM_LABEL_SIZE=32 NoRepository)
+function(openfoam_add_application target)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;INCLUDES" ${ARGN})
+  add_executable(${target} ${ARG_SOURCES})
+  target_compile_definitions(${target} PRIVATE ${OpenFOAM_DEFINITIONS})
+  target_compile_options(${target} PRIVATE -m64 -ftemplate-depth-100 -Wno-old-style-cast -Wno-deprecated-copy)
+  set(incs ${OpenFOAM_SOURCE_DIR}/src/OpenFOAM/lnInclude ${OpenFOAM_SOURCE_DIR}/src/OSspecific/POSIX/lnInclude)
+  foreach(inc ${ARG_INCLUDES})
+    list(APPEND incs ${OpenFOAM_SOURCE_DIR}/src/${inc}/lnInclude)
+  endforeach()
+  target_include_directories(${target} SYSTEM PRIVATE ${incs})
+  target_link_directories(${target} PRIVATE ${OpenFOAM_LIBRARY_DIR})
+  target_link_options(${target} PRIVATE -Wl,--add-needed -Wl,--no-as-needed)
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} OpenFOAM dl m)
+endfunction()

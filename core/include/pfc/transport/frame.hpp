@@ -1,0 +1,41 @@
+#pragma once
+// A frame is one piece of a message in transit: the 96-byte header or one
+// payload chunk of at most kChunkBytes. Frames share their bytes (refcounted),
+// so the coupler forwards a chunk to several receivers and traces it without
+// copying it.
+#include <cstddef>
+#include <cstring>
+#include <memory>
+
+namespace pfc::transport {
+
+// Large arrays travel as 1 MiB chunks: measured here, ZeroMQ moves 1 MB frames
+// at about 1.2 GB/s but a single 80 MB frame at 0.2 GB/s, and chunks let the
+// coupler forward while the rest is still arriving.
+inline constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+
+class Frame {
+ public:
+  Frame() = default;
+  Frame(std::shared_ptr<const void> owner, const std::byte* data, std::size_t size)
+      : owner_(std::move(owner)), data_(data), size_(size) {}
+
+  static Frame copy_of(const void* data, std::size_t size) {
+    auto buffer = std::shared_ptr<std::byte[]>(new std::byte[size ? size : 1]);
+    if (size) std::memcpy(buffer.get(), data, size);
+    const std::byte* p = buffer.get();
+    return Frame(std::shared_ptr<const void>(buffer, p), p, size);
+  }
+
+  const std::byte* data() const { return data_; }
+  std::size_t size() const { return size_; }
+  const std::shared_ptr<const void>& owner() const { return owner_; }
+  bool empty() const { return data_ == nullptr; }
+
+ private:
+  std::shared_ptr<const void> owner_;
+  const std::byte* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace pfc::transport

@@ -1,0 +1,206 @@
+#include "pfc/coupler/run_case.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <regex>
+
+#include "pfc/coupler/child_processes.hpp"
+#include "pfc/coupler/coupler.hpp"
+#include "pfc/coupler/progress_display.hpp"
+#include "pfc/core/user_error.hpp"
+#include "pfc/trace/trace_writer.hpp"
+#include "pfc/transport/transport_registry.hpp"
+
+namespace fs = std::filesystem;
+
+namespace pfc::coupler {
+namespace {
+
+std::vector<std::string> participant_names(const CaseConfig& config) {
+  std::vector<std::string> names;
+  for (const auto& p : config.participants) names.push_back(p.name);
+  return names;
+}
+
+std::unique_ptr<trace::TraceWriter> open_trace(const CaseConfig& config) {
+  if (!config.trace.enabled) return nullptr;
+  trace::TraceMetadata meta;
+  meta.case_name = config.name;
+  meta.case_hash = config.hash;
+  std::ifstream in(config.path);
+  meta.case_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  meta.participants = participant_names(config);
+  for (const auto& f : config.fields) meta.fields.push_back(f.name);
+  meta.window = config.window;
+  return std::make_unique<trace::TraceWriter>(config.trace.file, meta);
+}
+
+void print_summary(const CaseConfig& config, const RunSummary& s) {
+  std::printf("pfc: run '%s' finished: %llu windows (t = %.6g s) in %.2f s wall, %.1f windows/s\n",
+              config.name.c_str(), static_cast<unsigned long long>(s.windows), config.end_time, s.wall_seconds,
+              s.wall_seconds > 0 ? double(s.windows) / s.wall_seconds : 0.0);
+  std::printf("     %llu messages, %.1f MB forwarded (%.1f MB/s)\n", static_cast<unsigned long long>(s.messages),
+              double(s.bytes_forwarded) / 1e6, s.wall_seconds > 0 ? double(s.bytes_forwarded) / 1e6 / s.wall_seconds : 0.0);
+  for (const auto& f : config.fields)
+    std::printf("     field %-20s %s -> %zu consumer(s): %.1f MB sent\n", f.name.c_str(), f.producer.c_str(),
+                f.consumers.size(), double(s.bytes_per_field[f.id]) / 1e6);
+  if (config.trace.enabled) std::printf("     trace: %s (list it with: pfc trace %s)\n", config.trace.file.c_str(),
+                                        config.trace.file.c_str());
+  std::printf("     logs:  %s/logs/\n", run_directory(config).c_str());
+}
+
+std::vector<std::pair<std::string, std::string>> participant_environment(const CaseConfig& config,
+                                                                        const ParticipantConfig& p,
+                                                                        const std::string& transport,
+                                                                        const std::string& endpoint) {
+  return {{"PFC_PARTICIPANT", p.name},
+          {"PFC_TRANSPORT", transport},
+          {"PFC_ENDPOINT", endpoint},
+          {"PFC_CASE", config.path},
+          {"PFC_TIMEOUT", fmt::format("{}", config.transport.timeout)}};
+}
+
+std::string log_path(const CaseConfig& config, const std::string& name) {
+  return (fs::path(run_directory(config)) / "logs" / (name + ".log")).string();
+}
+
+// A ZeroMQ run: the coupler in this process, the participants as children.
+int run_zmq(const CaseConfig& config, const RunOptions& options) {
+  char ipc_template[] = "/tmp/pfc-XXXXXX";  // short: ipc paths are limited to ~100 characters
+  const char* ipc_dir = ::mkdtemp(ipc_template);
+  if (!ipc_dir) throw UserError("cannot create a folder in /tmp for the ipc sockets");
+  struct RemoveDir {
+    std::string path;
+    ~RemoveDir() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  } remove_ipc{ipc_dir};
+
+  transport::HubOptions hub_options{config.transport, participant_names(config), ipc_dir};
+  auto hub = transport::find_transport(config.transport.type).make_hub(hub_options);
+  auto trace = open_trace(config);
+
+  ChildProcesses children;
+  for (const auto& p : config.participants)
+    children.start(p, participant_environment(config, p, "zmq", hub->endpoint()), log_path(config, p.name));
+
+  ProgressDisplay display(stdout, options.progress);
+  Coupler coupler(config, *hub, trace.get(), [&](int i) { return children.ended(i); },
+                  [&](const Progress& pr) { display.update(pr); });
+  try {
+    const RunSummary summary = coupler.run();
+    display.finish();
+    children.stop_all(10.0);
+    int status = 0;
+    for (std::size_t i = 0; i < config.participants.size(); ++i) {
+      const int code = children.exit_code(static_cast<int>(i));
+      if (code != 0) {
+        std::fprintf(stderr, "pfc: participant '%s' exited with code %d after the run; its log %s ends with:\n%s",
+                     config.participants[i].name.c_str(), code, children.log_file(static_cast<int>(i)).c_str(),
+                     children.log_tail(static_cast<int>(i), 10).c_str());
+        status = 1;
+      }
+    }
+    trace.reset();
+    print_summary(config, summary);
+    return status;
+  } catch (const UserError& e) {
+    display.finish();
+    std::fprintf(stderr, "pfc: run '%s' failed: %s\n", config.name.c_str(), e.what());
+    children.stop_all(3.0);
+    for (std::size_t i = 0; i < config.participants.size(); ++i) {
+      const std::string tail = children.log_tail(static_cast<int>(i), 6);
+      if (!tail.empty())
+        std::fprintf(stderr, "  %s (log %s):\n%s", config.participants[i].name.c_str(),
+                     children.log_file(static_cast<int>(i)).c_str(), tail.c_str());
+    }
+    trace.reset();
+    if (config.trace.enabled) std::fprintf(stderr, "  the trace up to the last completed window is in %s\n", config.trace.file.c_str());
+    return 1;
+  }
+}
+
+// An MPI run: one MPMD job; this process only waits for mpirun.
+int run_mpi(const CaseConfig& config, const RunOptions& options) {
+  std::vector<std::string> cmd{"mpirun"};
+  if (::geteuid() == 0) cmd.push_back("--allow-run-as-root");
+  // More ranks than cores is normal here (coupler + participants on 2 cores); idle
+  // ranks must yield the core to the one computing.
+  for (const char* a : {"--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"}) cmd.push_back(a);
+  cmd.insert(cmd.end(), {"-x", "PFC_TRANSPORT=mpi", "-x", "PFC_CASE=" + config.path, "-x",
+                         fmt::format("PFC_TIMEOUT={}", config.transport.timeout)});
+  cmd.insert(cmd.end(), config.transport.mpirun_args.begin(), config.transport.mpirun_args.end());
+  cmd.insert(cmd.end(), {"-np", "1", options.pfc_executable, "serve", config.path});
+  if (!options.progress) cmd.push_back("--no-progress");
+  for (const auto& p : config.participants) {
+    // Each participant's output goes to its log; its name reaches it through env.
+    cmd.insert(cmd.end(), {":", "-np", "1", "-wdir", p.working_directory, "/bin/sh", "-c",
+                           "log=$1; shift; exec \"$@\" >\"$log\" 2>&1", "sh", log_path(config, p.name), "env",
+                           "PFC_PARTICIPANT=" + p.name, p.executable});
+    cmd.insert(cmd.end(), p.args.begin(), p.args.end());
+  }
+  std::vector<char*> argv;
+  for (auto& a : cmd) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw UserError("cannot start mpirun: fork failed");
+  if (pid == 0) {
+    ::execvp("mpirun", argv.data());
+    std::fprintf(stderr, "pfc: cannot execute mpirun (Debian: openmpi-bin): %s\n", std::strerror(errno));
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (code != 0) {
+    std::fprintf(stderr, "pfc: the MPI job of run '%s' failed (mpirun exit code %d)\n", config.name.c_str(), code);
+    for (const auto& p : config.participants) {
+      std::ifstream in(log_path(config, p.name));
+      std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      if (!text.empty())
+        std::fprintf(stderr, "  %s (log %s) ends with:\n    %s\n", p.name.c_str(), log_path(config, p.name).c_str(),
+                     text.substr(text.size() > 600 ? text.size() - 600 : 0).c_str());
+    }
+  }
+  return code;
+}
+
+}  // namespace
+
+std::string run_directory(const CaseConfig& config) { return (fs::path(config.directory) / "run").string(); }
+
+int run_case(const CaseConfig& config, const RunOptions& options) {
+  fs::create_directories(fs::path(run_directory(config)) / "logs");
+  if (config.transport.type == "mpi") return run_mpi(config, options);
+  return run_zmq(config, options);
+}
+
+int serve_case(const CaseConfig& config, const RunOptions& options) {
+  transport::HubOptions hub_options{config.transport, participant_names(config), run_directory(config)};
+  auto hub = transport::find_transport(config.transport.type).make_hub(hub_options);
+  auto trace = open_trace(config);
+  ProgressDisplay display(stdout, options.progress);
+  Coupler coupler(config, *hub, trace.get(), {}, [&](const Progress& pr) { display.update(pr); });
+  try {
+    const RunSummary summary = coupler.run();
+    display.finish();
+    trace.reset();
+    print_summary(config, summary);
+    return 0;
+  } catch (const UserError& e) {
+    display.finish();
+    std::fprintf(stderr, "pfc: run '%s' failed: %s\n", config.name.c_str(), e.what());
+    trace.reset();
+    return 1;
+  }
+}
+
+}  // namespace pfc::coupler

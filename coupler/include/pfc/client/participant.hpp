@@ -1,0 +1,104 @@
+#pragma once
+// The client library a participant (a solver adapter) links. The coupler drives;
+// the participant answers. A backend's main loop is:
+//
+//   pfc::client::Participant p("dem", {"particle_state"}, {"particle_forces"});
+//   pfc::client::Window w;
+//   while (p.next_window(w)) {            // blocks until the coupler says "advance"
+//     if (p.has("particle_forces")) use(p.read("particle_forces"));
+//     for (int s = 0; s < w.substeps; ++s) { step(); p.heartbeat(); }
+//     p.write("particle_state", data, n);
+//     p.finish_window();                  // ack: this window is done
+//   }
+//
+// test_participants/dummy_participant.cpp is a complete example.
+// Where to connect comes from the environment set by `pfc run`: PFC_PARTICIPANT,
+// PFC_TRANSPORT, PFC_ENDPOINT, PFC_CASE.
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "pfc/protocol/handshake.hpp"
+#include "pfc/protocol/header.hpp"
+#include "pfc/transport/transport.hpp"
+
+namespace pfc::client {
+
+struct Window {
+  std::uint64_t index = 0;   // sync point
+  double time = 0;           // window start [s]
+  double length = 0;         // [s]
+  int substeps = 1;          // the participant's own steps in it
+};
+
+struct FieldView {
+  const protocol::Header* header = nullptr;  // shape, element type, window it was produced in
+  const std::byte* bytes = nullptr;
+  const double* f64() const { return reinterpret_cast<const double*>(bytes); }
+  std::uint64_t count() const { return header->element_count(); }
+};
+
+struct ConnectOptions {
+  std::string participant;   // PFC_PARTICIPANT
+  std::string transport;     // PFC_TRANSPORT (default zmq)
+  std::string endpoint;      // PFC_ENDPOINT
+  std::string case_file;     // PFC_CASE: its hash is compared with the coupler's
+  std::chrono::milliseconds timeout{30000};  // PFC_TIMEOUT [s]: how long a message may take to arrive once announced
+  static ConnectOptions from_environment();
+};
+
+class Participant {
+ public:
+  // Connects, says hello and waits for the coupler's welcome. Throws pfc::UserError
+  // when refused (the coupler's message says why).
+  Participant(std::string role, std::vector<std::string> offers, std::vector<std::string> needs,
+              ConnectOptions options = ConnectOptions::from_environment());
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  const protocol::Welcome& welcome() const { return welcome_; }
+  const std::string& name() const { return options_.participant; }
+
+  // Waits for the coupler's next instruction. True: compute window `w`; the fields
+  // it delivered for it are readable. False: the run ended normally.
+  bool next_window(Window& w);
+
+  bool has(const std::string& field) const;
+  FieldView read(const std::string& field) const;  // throws UserError if not received
+
+  void write(const std::string& field, const double* data, std::uint64_t count);
+  void write(const std::string& field, protocol::ElementType type, const std::vector<std::uint64_t>& shape,
+             const void* data);
+
+  // Tells the coupler this participant is alive during a long computation;
+  // rate-limited, so calling it every substep is cheap.
+  void heartbeat();
+  void finish_window();  // ack of the current window
+  // Reports a failure to the coupler, which stops the run naming this participant.
+  void fail(const std::string& message);
+
+ private:
+  void send_control(protocol::MessageKind kind, const std::string& text = {});
+  std::uint32_t field_id(const std::string& name) const;
+
+  ConnectOptions options_;
+  std::unique_ptr<transport::ClientTransport> transport_;
+  protocol::Welcome welcome_;
+  std::map<std::string, std::uint32_t> field_ids_;
+  struct Inbox {
+    protocol::Header header;
+    std::vector<std::byte> bytes;  // reused from window to window
+    bool valid = false;
+  };
+  std::map<std::uint32_t, Inbox> inbox_;
+  Window current_;
+  bool in_window_ = false;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point last_sent_;
+};
+
+}  // namespace pfc::client

@@ -1,0 +1,114 @@
+#pragma once
+// Private to pfc_trace: the on-disk layout of a trace, shared by the writer
+// and the reader so the two cannot drift apart. docs/trace-format.md describes
+// the same layout for people reading traces with h5py or h5dump; change both
+// together, and bump kFormat when an old reader could misread a new file.
+#include <hdf5.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#include "hdf5_handle.hpp"
+#include "pfc/core/assert.hpp"
+#include "pfc/protocol/header.hpp"
+
+namespace pfc::trace::detail {
+
+inline constexpr const char* kFormat = "pfc-trace 1";  // root attribute "format"
+
+// Root attributes.
+inline constexpr const char* kAttrFormat = "format";
+inline constexpr const char* kAttrCaseName = "case_name";
+inline constexpr const char* kAttrCaseHash = "case_hash";
+inline constexpr const char* kAttrCaseText = "case_text";
+inline constexpr const char* kAttrWindow = "window";  // [s]
+inline constexpr const char* kAttrParticipants = "participants";
+inline constexpr const char* kAttrFields = "fields";
+
+inline constexpr const char* kMessages = "/messages";
+inline constexpr const char* kPayload = "/payload";
+
+// One row of /messages in memory. The file type below is packed and
+// little-endian, so the file never depends on this struct's padding; HDF5
+// converts between the two by member name.
+struct Row {
+  std::uint64_t seq;  // row index: lets the reader spot rows a crash left unwritten (all zero)
+  std::uint16_t kind;
+  std::uint16_t sender;
+  std::uint16_t receiver;
+  std::uint32_t field;
+  std::uint64_t sync_point;
+  double time;  // [s]
+  std::uint8_t element_type;
+  std::uint8_t rank;
+  std::uint64_t shape[protocol::kMaxRank];
+  std::uint64_t payload_bytes;
+  std::uint64_t payload_checksum;
+  std::uint64_t payload_offset;  // first byte of the payload in /payload
+  // The rest of the header, so header(i) gives back exactly what was recorded.
+  std::uint16_t version;
+  std::uint16_t flags;
+  std::uint64_t header_checksum;
+};
+
+// Rows per chunk of /messages: ~100 kB chunks, small enough for short traces,
+// large enough that the chunk index stays tiny.
+inline constexpr hsize_t kMessagesChunk = 1024;
+// Bytes per chunk of /payload. Larger than the chunk cache HDF5 gives the
+// dataset, so HDF5 writes and reads payload bytes straight between our buffer
+// and the file instead of staging them in its cache.
+inline constexpr hsize_t kPayloadChunk = hsize_t{4} << 20;
+
+// Builds the compound type of a row; `file` picks the packed little-endian
+// on-disk form, otherwise the native in-memory form of Row.
+inline Handle make_row_type(bool file) {
+  const hsize_t rank_dims[1] = {protocol::kMaxRank};
+  Handle shape_native(H5Tarray_create2(H5T_NATIVE_UINT64, 1, rank_dims), H5Tclose);
+  Handle shape_file(H5Tarray_create2(H5T_STD_U64LE, 1, rank_dims), H5Tclose);
+  PFC_ASSERT(shape_native.valid() && shape_file.valid(), "cannot create the shape array type: {}",
+             hdf5_error_text());
+
+  struct Member {
+    const char* name;
+    std::size_t native_offset;
+    hid_t native_type;
+    hid_t file_type;
+  };
+  const Member members[] = {
+      {"seq", offsetof(Row, seq), H5T_NATIVE_UINT64, H5T_STD_U64LE},
+      {"kind", offsetof(Row, kind), H5T_NATIVE_UINT16, H5T_STD_U16LE},
+      {"sender", offsetof(Row, sender), H5T_NATIVE_UINT16, H5T_STD_U16LE},
+      {"receiver", offsetof(Row, receiver), H5T_NATIVE_UINT16, H5T_STD_U16LE},
+      {"field", offsetof(Row, field), H5T_NATIVE_UINT32, H5T_STD_U32LE},
+      {"sync_point", offsetof(Row, sync_point), H5T_NATIVE_UINT64, H5T_STD_U64LE},
+      {"time", offsetof(Row, time), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE},
+      {"element_type", offsetof(Row, element_type), H5T_NATIVE_UINT8, H5T_STD_U8LE},
+      {"rank", offsetof(Row, rank), H5T_NATIVE_UINT8, H5T_STD_U8LE},
+      {"shape", offsetof(Row, shape), shape_native.get(), shape_file.get()},
+      {"payload_bytes", offsetof(Row, payload_bytes), H5T_NATIVE_UINT64, H5T_STD_U64LE},
+      {"payload_checksum", offsetof(Row, payload_checksum), H5T_NATIVE_UINT64, H5T_STD_U64LE},
+      {"payload_offset", offsetof(Row, payload_offset), H5T_NATIVE_UINT64, H5T_STD_U64LE},
+      {"version", offsetof(Row, version), H5T_NATIVE_UINT16, H5T_STD_U16LE},
+      {"flags", offsetof(Row, flags), H5T_NATIVE_UINT16, H5T_STD_U16LE},
+      {"header_checksum", offsetof(Row, header_checksum), H5T_NATIVE_UINT64, H5T_STD_U64LE},
+  };
+
+  std::size_t size = sizeof(Row);
+  if (file) {
+    size = 0;
+    for (const Member& m : members) size += H5Tget_size(m.file_type);
+  }
+  Handle type(H5Tcreate(H5T_COMPOUND, size), H5Tclose);
+  PFC_ASSERT(type.valid(), "cannot create the row type: {}", hdf5_error_text());
+  std::size_t packed_offset = 0;
+  for (const Member& m : members) {
+    const std::size_t offset = file ? packed_offset : m.native_offset;
+    const hid_t member_type = file ? m.file_type : m.native_type;
+    PFC_ASSERT(H5Tinsert(type.get(), m.name, offset, member_type) >= 0,
+               "cannot add member {} to the row type: {}", m.name, hdf5_error_text());
+    packed_offset += H5Tget_size(m.file_type);
+  }
+  return type;
+}
+
+}  // namespace pfc::trace::detail

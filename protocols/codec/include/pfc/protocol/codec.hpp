@@ -1,0 +1,66 @@
+#pragma once
+// Encoding and decoding of wire-protocol messages (protocols/README.md).
+// The decoder validates before it trusts: a truncated, oversized, wrong-version
+// or corrupted message gives a DecodeError with a clear message, never a crash
+// and never an allocation larger than the limit.
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "pfc/protocol/header.hpp"
+
+namespace pfc::protocol {
+
+class DecodeError : public std::runtime_error {
+ public:
+  explicit DecodeError(const std::string& what) : std::runtime_error(what) {}
+};
+
+struct DecodeLimits {
+  // Largest payload a receiver accepts: 4 GiB by default (5e8 doubles); a header
+  // announcing more is refused before any allocation.
+  std::uint64_t max_payload_bytes = std::uint64_t{4} << 30;
+};
+
+// Writes the header's 96 wire bytes, computing header_checksum over the first 88.
+void encode_header(Header header, std::byte* out);
+
+// Reads and checks a header: size, magic, version, header checksum, kind, element
+// type, rank, shape/length consistency, limit. Does not check the payload.
+Header decode_header(const std::byte* data, std::size_t size, const DecodeLimits& limits = {});
+
+// XXH3-64 of payload bytes, in one go or streamed over chunks; 0 for no bytes.
+std::uint64_t checksum(const void* data, std::size_t bytes);
+class PayloadHasher {
+ public:
+  PayloadHasher();
+  ~PayloadHasher();
+  PayloadHasher(const PayloadHasher&) = delete;
+  PayloadHasher& operator=(const PayloadHasher&) = delete;
+  void update(const void* data, std::size_t bytes);
+  std::uint64_t digest() const;
+
+ private:
+  void* state_;  // XXH3_state_t, kept out of this header
+  std::uint64_t bytes_ = 0;
+};
+
+// Throws DecodeError when the payload's checksum is not the header's.
+void verify_payload_checksum(const Header& header, std::uint64_t computed);
+
+// Sets element type, rank, shape, payload_bytes and payload_checksum of a header
+// for an array of `count` elements (rank 1) or the given shape.
+void describe_payload(Header& header, ElementType type, const std::vector<std::uint64_t>& shape,
+                      const void* data);
+
+// A whole message in one contiguous buffer: the form used by traces, tests and the fuzzer.
+struct Message {
+  Header header;
+  std::vector<std::byte> payload;
+};
+std::vector<std::byte> encode_message(const Header& header, const void* payload);
+Message decode_message(const std::byte* data, std::size_t size, const DecodeLimits& limits = {});
+
+}  // namespace pfc::protocol
