@@ -18,10 +18,23 @@ if(PFC_INTEGRATION_TESTS)
   gtest_discover_tests(pfc_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
 
-# libFuzzer target for the decoder (clang only).
-if(PFC_BUILD_FUZZERS AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  add_executable(pfc_fuzz_decoder fuzz/fuzz_decoder.cpp)
-  target_compile_options(pfc_fuzz_decoder PRIVATE -fsanitize=fuzzer,address)
-  target_link_options(pfc_fuzz_decoder PRIVATE -fsanitize=fuzzer,address)
-  target_link_libraries(pfc_fuzz_decoder PRIVATE pfc_protocol)
+# libFuzzer target for the decoder. libFuzzer comes with clang; the project itself
+# builds with the default compiler, so this one target is compiled by clang directly.
+find_program(PFC_CLANGXX NAMES clang++-14 clang++)
+if(PFC_BUILD_FUZZERS AND PFC_CLANGXX)
+  file(GLOB PFC_CODEC_SOURCES ${CMAKE_SOURCE_DIR}/protocols/codec/src/*.cpp)
+  set(fuzzer ${CMAKE_BINARY_DIR}/bin/pfc_fuzz_decoder)
+  add_custom_command(OUTPUT ${fuzzer}
+    COMMAND ${PFC_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
+            -I${CMAKE_SOURCE_DIR}/protocols/codec/include -I${XXHASH_INCLUDE_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_decoder.cpp ${PFC_CODEC_SOURCES}
+            -lfmt -lxxhash -o ${fuzzer}
+    DEPENDS fuzz/fuzz_decoder.cpp ${PFC_CODEC_SOURCES}
+    COMMENT "Building the libFuzzer target pfc_fuzz_decoder with ${PFC_CLANGXX}")
+  add_custom_target(pfc_fuzz_decoder ALL DEPENDS ${fuzzer})
+  # A short fuzzing run in the test suite; longer ones: bin/pfc_fuzz_decoder -max_total_time=600
+  add_test(NAME fuzz_decoder_smoke COMMAND ${fuzzer} -max_total_time=15 -max_len=4096 -rss_limit_mb=1024)
+  set_tests_properties(fuzz_decoder_smoke PROPERTIES LABELS fuzz TIMEOUT 120)
+else()
+  message(STATUS "pfc: clang++ not found: the libFuzzer target is not built (Debian: clang-14 libclang-rt-14-dev)")
 endif()

@@ -816,8 +816,8 @@ std::string read_bytes(const std::string& path, const char* what) {
                                 "folder {})",
                                 path, what, fs::current_path(ec).string()));
   if (fs::is_directory(path, ec))
-    throw UserError(fmt::format("{}: is a folder, not a {}; give the file itself, e.g. {}/case.yaml", path, what,
-                                path));
+    throw UserError(fmt::format("{}: is a folder, not a {}; give the file itself, e.g. {}", path, what,
+                                (fs::path(path) / "case.yaml").lexically_normal().string()));
   std::ifstream in(path, std::ios::binary);
   std::ostringstream bytes;
   bytes << in.rdbuf();

@@ -135,14 +135,18 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
   // More ranks than cores is normal here (coupler + participants on 2 cores); idle
   // ranks must yield the core to the one computing.
   for (const char* a : {"--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"}) cmd.push_back(a);
-  cmd.insert(cmd.end(), {"-x", "PFC_TRANSPORT=mpi", "-x", "PFC_CASE=" + config.path, "-x",
-                         fmt::format("PFC_TIMEOUT={}", config.transport.timeout)});
   cmd.insert(cmd.end(), config.transport.mpirun_args.begin(), config.transport.mpirun_args.end());
+  // Open MPI applies -x to the application context it stands in: repeat it in each.
+  const std::vector<std::string> env{"-x", "PFC_TRANSPORT=mpi", "-x", "PFC_CASE=" + config.path, "-x",
+                                     fmt::format("PFC_TIMEOUT={}", config.transport.timeout)};
+  cmd.insert(cmd.end(), env.begin(), env.end());
   cmd.insert(cmd.end(), {"-np", "1", options.pfc_executable, "serve", config.path});
   if (!options.progress) cmd.push_back("--no-progress");
   for (const auto& p : config.participants) {
     // Each participant's output goes to its log; its name reaches it through env.
-    cmd.insert(cmd.end(), {":", "-np", "1", "-wdir", p.working_directory, "/bin/sh", "-c",
+    cmd.push_back(":");
+    cmd.insert(cmd.end(), env.begin(), env.end());
+    cmd.insert(cmd.end(), {"-np", "1", "-wdir", p.working_directory, "/bin/sh", "-c",
                            "log=$1; shift; exec \"$@\" >\"$log\" 2>&1", "sh", log_path(config, p.name), "env",
                            "PFC_PARTICIPANT=" + p.name, p.executable});
     cmd.insert(cmd.end(), p.args.begin(), p.args.end());

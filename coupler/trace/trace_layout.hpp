@@ -28,11 +28,14 @@ inline constexpr const char* kAttrFields = "fields";
 inline constexpr const char* kMessages = "/messages";
 inline constexpr const char* kPayload = "/payload";
 
-// One row of /messages in memory. The file type below is packed and
-// little-endian, so the file never depends on this struct's padding; HDF5
-// converts between the two by member name.
+// One row of /messages, in memory laid out exactly as in the file (packed, no
+// padding). The memory type then equals the file type on little-endian
+// machines and HDF5 copies rows without a conversion pass; a converting write
+// costs ~3 ms even for one row (HDF5 clears a 1 MiB background buffer), which
+// would be paid at every flush.
+#pragma pack(push, 1)
 struct Row {
-  std::uint64_t seq;  // row index: lets the reader spot rows a crash left unwritten (all zero)
+  std::uint64_t seq;  // row index: lets the reader spot rows a crash left unwritten
   std::uint16_t kind;
   std::uint16_t sender;
   std::uint16_t receiver;
@@ -50,6 +53,8 @@ struct Row {
   std::uint16_t flags;
   std::uint64_t header_checksum;
 };
+#pragma pack(pop)
+static_assert(sizeof(Row) == 104, "Row must have no padding: it is the file's row layout");
 
 // Rows per chunk of /messages: ~100 kB chunks, small enough for short traces,
 // large enough that the chunk index stays tiny.
@@ -59,18 +64,17 @@ inline constexpr hsize_t kMessagesChunk = 1024;
 // and the file instead of staging them in its cache.
 inline constexpr hsize_t kPayloadChunk = hsize_t{4} << 20;
 
-// Builds the compound type of a row; `file` picks the packed little-endian
-// on-disk form, otherwise the native in-memory form of Row.
+// Builds the compound type of a row; `file` picks the little-endian on-disk
+// form, otherwise the native in-memory form of Row. Both use Row's offsets.
 inline Handle make_row_type(bool file) {
   const hsize_t rank_dims[1] = {protocol::kMaxRank};
-  Handle shape_native(H5Tarray_create2(H5T_NATIVE_UINT64, 1, rank_dims), H5Tclose);
-  Handle shape_file(H5Tarray_create2(H5T_STD_U64LE, 1, rank_dims), H5Tclose);
-  PFC_ASSERT(shape_native.valid() && shape_file.valid(), "cannot create the shape array type: {}",
-             hdf5_error_text());
+  Handle shape_type(H5Tarray_create2(file ? H5T_STD_U64LE : H5T_NATIVE_UINT64, 1, rank_dims),
+                    H5Tclose);
+  PFC_ASSERT(shape_type.valid(), "cannot create the shape array type: {}", hdf5_error_text());
 
   struct Member {
     const char* name;
-    std::size_t native_offset;
+    std::size_t offset;
     hid_t native_type;
     hid_t file_type;
   };
@@ -84,7 +88,7 @@ inline Handle make_row_type(bool file) {
       {"time", offsetof(Row, time), H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE},
       {"element_type", offsetof(Row, element_type), H5T_NATIVE_UINT8, H5T_STD_U8LE},
       {"rank", offsetof(Row, rank), H5T_NATIVE_UINT8, H5T_STD_U8LE},
-      {"shape", offsetof(Row, shape), shape_native.get(), shape_file.get()},
+      {"shape", offsetof(Row, shape), shape_type.get(), shape_type.get()},
       {"payload_bytes", offsetof(Row, payload_bytes), H5T_NATIVE_UINT64, H5T_STD_U64LE},
       {"payload_checksum", offsetof(Row, payload_checksum), H5T_NATIVE_UINT64, H5T_STD_U64LE},
       {"payload_offset", offsetof(Row, payload_offset), H5T_NATIVE_UINT64, H5T_STD_U64LE},
@@ -92,22 +96,11 @@ inline Handle make_row_type(bool file) {
       {"flags", offsetof(Row, flags), H5T_NATIVE_UINT16, H5T_STD_U16LE},
       {"header_checksum", offsetof(Row, header_checksum), H5T_NATIVE_UINT64, H5T_STD_U64LE},
   };
-
-  std::size_t size = sizeof(Row);
-  if (file) {
-    size = 0;
-    for (const Member& m : members) size += H5Tget_size(m.file_type);
-  }
-  Handle type(H5Tcreate(H5T_COMPOUND, size), H5Tclose);
+  Handle type(H5Tcreate(H5T_COMPOUND, sizeof(Row)), H5Tclose);
   PFC_ASSERT(type.valid(), "cannot create the row type: {}", hdf5_error_text());
-  std::size_t packed_offset = 0;
-  for (const Member& m : members) {
-    const std::size_t offset = file ? packed_offset : m.native_offset;
-    const hid_t member_type = file ? m.file_type : m.native_type;
-    PFC_ASSERT(H5Tinsert(type.get(), m.name, offset, member_type) >= 0,
+  for (const Member& m : members)
+    PFC_ASSERT(H5Tinsert(type.get(), m.name, m.offset, file ? m.file_type : m.native_type) >= 0,
                "cannot add member {} to the row type: {}", m.name, hdf5_error_text());
-    packed_offset += H5Tget_size(m.file_type);
-  }
   return type;
 }
 

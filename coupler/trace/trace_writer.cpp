@@ -178,7 +178,7 @@ TraceWriter::TraceWriter(const std::string& path, const TraceMetadata& metadata)
   m.messages = m.create_dataset(detail::kMessages, row_file_type.get(), detail::kMessagesChunk);
   m.payload = m.create_dataset(detail::kPayload, H5T_STD_U8LE, detail::kPayloadChunk);
 
-  if (H5Fstart_swmr_write(m.file.get()) < 0) m.write_failed("starting SWMR mode");
+  // MUTATION
   m.staged.reserve(kStagingBytes);
 }
 
