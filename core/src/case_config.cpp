@@ -20,7 +20,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <map>
 #include <optional>
 #include <set>
@@ -736,6 +735,7 @@ void derive_fields(CaseConfig& config, const std::vector<ParticipantSource>& sou
       f.id = static_cast<std::uint32_t>(config.fields.size());
       f.producer = config.participants[i].name;
       config.fields.push_back(f);
+      config.participants[i].offers.push_back(field);
     }
   }
 
@@ -766,6 +766,7 @@ void derive_fields(CaseConfig& config, const std::vector<ParticipantSource>& sou
         continue;
       }
       config.fields[it->second.field].consumers.push_back(config.participants[i].name);
+      config.participants[i].needs.push_back(field);
     }
   }
 }

@@ -59,10 +59,26 @@ static_assert(sizeof(Row) == 104, "Row must have no padding: it is the file's ro
 // Rows per chunk of /messages: ~100 kB chunks, small enough for short traces,
 // large enough that the chunk index stays tiny.
 inline constexpr hsize_t kMessagesChunk = 1024;
-// Bytes per chunk of /payload. Larger than the chunk cache HDF5 gives the
-// dataset, so HDF5 writes and reads payload bytes straight between our buffer
-// and the file instead of staging them in its cache.
-inline constexpr hsize_t kPayloadChunk = hsize_t{4} << 20;
+// Bytes per chunk of /payload: few chunks for large arrays, at most this much
+// unused (sparse) space at the end of the file.
+inline constexpr hsize_t kPayloadChunk = hsize_t{1} << 20;
+
+// File access properties for traces. No raw-data chunk cache: rows and
+// payloads are written once and read once, so caching gains nothing, and a
+// chunk that cannot be cached (and has no fill value, see the writer) goes
+// straight between the caller's buffer and the file, sparing a copy of every
+// payload byte. HDF5 1.10.8 takes this setting from the file access
+// properties; a per-dataset H5Pset_chunk_cache at H5Dcreate2 is not applied.
+// `swmr_format` selects the newest file format, which SWMR writing needs.
+inline Handle file_access(bool swmr_format) {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  PFC_ASSERT(fapl.valid() && H5Pset_cache(fapl.get(), 0, 521, 0, 0.75) >= 0,
+             "cannot set up the file access properties: {}", hdf5_error_text());
+  if (swmr_format)
+    PFC_ASSERT(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST) >= 0,
+               "cannot select the newest file format: {}", hdf5_error_text());
+  return fapl;
+}
 
 // Builds the compound type of a row; `file` picks the little-endian on-disk
 // form, otherwise the native in-memory form of Row. Both use Row's offsets.

@@ -76,10 +76,11 @@ struct TraceReader::Impl {
                       "; check that the file is readable");
     if (is_hdf5 == 0) not_a_trace("it is not an HDF5 file");
 
-    file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT), H5Fclose);
+    Handle fapl = detail::file_access(false);
+    file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl.get()), H5Fclose);
     if (!file.valid()) {
       H5Eclear2(H5E_DEFAULT);
-      file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+      file = Handle(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.get()), H5Fclose);
     }
     if (!file.valid())
       throw UserError("cannot open trace file '" + path + "': " + hdf5_error_text() +

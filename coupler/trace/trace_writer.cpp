@@ -11,8 +11,8 @@
 //
 // Speed: small payload pieces are gathered in a staging buffer and written in
 // large blocks; pieces of kDirectBytes or more are handed to HDF5 straight from
-// the caller's memory, and with /payload chunks larger than HDF5's chunk cache
-// and no fill value, HDF5 writes them to the file without an extra copy.
+// the caller's memory, and with no chunk cache and no fill value, HDF5 writes
+// them to the file without an extra copy (trace_layout.hpp, file_access).
 #include "pfc/trace/trace_writer.hpp"
 
 #include <spdlog/spdlog.h>
@@ -99,7 +99,7 @@ struct TraceWriter::Impl {
     Handle space(H5Screate_simple(1, &zero, &unlimited), H5Sclose);
     Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     // No fill value: every byte we extend over is written by us, and without
-    // one HDF5 need not pass uncached chunks through its chunk cache.
+    // one HDF5 writes new chunks directly instead of through a chunk buffer.
     if (!space.valid() || !dcpl.valid() || H5Pset_chunk(dcpl.get(), 1, &chunk) < 0 ||
         H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER) < 0)
       write_failed(std::string("dataset ") + name);
@@ -151,10 +151,7 @@ TraceWriter::TraceWriter(const std::string& path, const TraceMetadata& metadata)
 
   // SWMR needs the newest file format (checksummed metadata); such files are
   // readable by HDF5 1.10 and newer.
-  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  PFC_ASSERT(fapl.valid() && H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST,
-                                                  H5F_LIBVER_LATEST) >= 0,
-             "cannot set up the file access properties: {}", hdf5_error_text());
+  Handle fapl = detail::file_access(true);
   m.file = Handle(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose);
   if (!m.file.valid())
     throw UserError("cannot create trace file '" + path + "': " + hdf5_error_text() +
@@ -178,7 +175,7 @@ TraceWriter::TraceWriter(const std::string& path, const TraceMetadata& metadata)
   m.messages = m.create_dataset(detail::kMessages, row_file_type.get(), detail::kMessagesChunk);
   m.payload = m.create_dataset(detail::kPayload, H5T_STD_U8LE, detail::kPayloadChunk);
 
-  // MUTATION
+  if (H5Fstart_swmr_write(m.file.get()) < 0) m.write_failed("starting SWMR mode");
   m.staged.reserve(kStagingBytes);
 }
 

@@ -149,6 +149,8 @@ TEST_F(CaseConfigLoad, LoadsTheDummyExchangeCase) {
   EXPECT_EQ(c.participants[0].substeps, 1);
   EXPECT_EQ(dem.substeps, 100);
   EXPECT_EQ(c.participants[2].substeps, 10);
+  EXPECT_EQ(dem.offers, (std::vector<std::string>{"particle_state", "contact_forces"}));
+  EXPECT_EQ(dem.needs, (std::vector<std::string>{"particle_forces", "body_kinematics"}));
 
   // Fields in order of first offer.
   const std::vector<std::pair<std::string, std::string>> expected{{"particle_forces", "fluid"},

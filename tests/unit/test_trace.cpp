@@ -341,31 +341,66 @@ std::vector<Msg> window_messages(std::uint64_t w) {
           make_message(MessageKind::ack, ElementType::none, {}, 3 * w + 2, w)};
 }
 
-// Runs `body` in a child process that must end by SIGKILL; returns when it has.
-template <typename Body>
-void run_child_until_killed(Body body) {
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    try {
-      body();
-    } catch (...) {
-      _exit(2);
+// A forked writer process. It can tell the parent "ready" once; it is killed
+// and reaped at the latest when the Child goes out of scope, so a failing
+// check in the parent never leaves it running (holding the test's stdout).
+class Child {
+ public:
+  // Runs body(child) in the child process, which then waits to be killed.
+  template <typename Body>
+  explicit Child(Body body) {
+    if (pipe(ready_) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(ready_[0]);
+      try {
+        body(*this);
+      } catch (...) {
+        _exit(2);
+      }
+      pause();
+      _exit(3);
     }
-    _exit(3);  // the body should have killed itself
+    close(ready_[1]);
   }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "child exit status " << status;
-  ASSERT_EQ(WTERMSIG(status), SIGKILL);
-}
+  ~Child() {
+    if (pid_ > 0 && !reaped_) kill_and_wait();
+    if (pid_ != 0) close(ready_[0]);
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  bool started() const { return pid_ > 0; }
+  void signal_ready() {  // in the child
+    if (write(ready_[1], "r", 1) != 1) _exit(2);
+  }
+  bool wait_ready() {  // in the parent; false when the child died first
+    char c;
+    return read(ready_[0], &c, 1) == 1;
+  }
+  // Returns the wait status; `send` = 0 only waits (the child kills itself).
+  int kill_and_wait(int send = SIGKILL) {
+    if (send) kill(pid_, send);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    reaped_ = true;
+    return status;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int ready_[2] = {-1, -1};
+  bool reaped_ = false;
+};
+
+bool killed_by_sigkill(int status) { return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL; }
 
 using TraceCrash = TraceTest;
 
 TEST_F(TraceCrash, KillAfterFlushLeavesExactlyTheFlushedMessages) {
   const std::string file = path("crash.h5");
   const std::uint64_t flushed_windows = 4;
-  run_child_until_killed([&] {
+  Child child([&](Child&) {
     TraceWriter writer(file, sample_metadata());
     for (std::uint64_t w = 0; w < flushed_windows; ++w) {
       for (const Msg& m : window_messages(w)) writer.record(m.header, m.payload.data());
@@ -379,6 +414,8 @@ TEST_F(TraceCrash, KillAfterFlushLeavesExactlyTheFlushedMessages) {
     writer.append_payload(big.payload.data(), 3'000'000);  // dies in the middle of a message
     kill(getpid(), SIGKILL);
   });
+  ASSERT_TRUE(child.started());
+  ASSERT_TRUE(killed_by_sigkill(child.kill_and_wait(0))) << "the child did not die by SIGKILL";
 
   std::vector<Msg> expected;
   for (std::uint64_t w = 0; w < flushed_windows; ++w)
@@ -395,35 +432,22 @@ TEST_F(TraceCrash, KillAtAnyMomentLeavesAReadablePrefix) {
   for (std::uint64_t w = 0; w < 50; ++w) windows.push_back(window_messages(w));
   for (int delay_ms : {5, 40, 150}) {
     const std::string file = path("crash-" + std::to_string(delay_ms) + ".h5");
-    int ready[2];
-    ASSERT_EQ(pipe(ready), 0);
-    const pid_t pid = fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
-      close(ready[0]);
-      try {
-        TraceWriter writer(file, sample_metadata());
-        if (write(ready[1], "x", 1) != 1) _exit(2);
-        for (std::uint64_t w = 0; w < 2000; ++w) {
-          for (const Msg& m : windows[w % 50]) writer.record(m.header, m.payload.data());
-          writer.flush();
-        }
-      } catch (...) {
-        _exit(2);
+    Child child([&](Child& self) {
+      TraceWriter writer(file, sample_metadata());
+      self.signal_ready();
+      for (std::uint64_t w = 0; w < 2000; ++w) {
+        for (const Msg& m : windows[w % 50]) writer.record(m.header, m.payload.data());
+        writer.flush();
       }
-      pause();  // wait for the kill
-      _exit(3);
-    }
-    close(ready[1]);
-    char c;
-    ASSERT_EQ(read(ready[0], &c, 1), 1);  // the file exists
-    close(ready[0]);
+    });
+    ASSERT_TRUE(child.started());
+    ASSERT_TRUE(child.wait_ready()) << "the writer died before creating the file";
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
-    kill(pid, SIGKILL);
-    int status = 0;
-    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(killed_by_sigkill(child.kill_and_wait()));
 
     TraceReader reader(file);
+    RecordProperty("messages_after_kill_at_" + std::to_string(delay_ms) + "_ms",
+                   static_cast<int>(reader.size()));
     for (std::size_t i = 0; i < reader.size(); ++i) {
       const Header& h = reader.header(i);
       ASSERT_LT(h.sync_point, windows.size()) << "message " << i;
@@ -438,34 +462,17 @@ TEST_F(TraceCrash, KillAtAnyMomentLeavesAReadablePrefix) {
 // A trace can be read while its writer is still running (SWMR reader).
 TEST_F(TraceCrash, ReadWhileTheWriterRuns) {
   const std::string file = path("live.h5");
-  int ready[2];
-  ASSERT_EQ(pipe(ready), 0);
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    close(ready[0]);
-    try {
-      TraceWriter writer(file, sample_metadata());
-      for (const Msg& m : window_messages(0)) writer.record(m.header, m.payload.data());
-      writer.flush();
-      if (write(ready[1], "x", 1) != 1) _exit(2);
-      pause();
-    } catch (...) {
-      _exit(2);
-    }
-    _exit(3);
-  }
-  close(ready[1]);
-  char c;
-  ASSERT_EQ(read(ready[0], &c, 1), 1);
-  close(ready[0]);
-  {
-    TraceReader reader(file);
-    expect_trace_holds(reader, window_messages(0));
-  }
-  kill(pid, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  Child child([&](Child& self) {
+    TraceWriter writer(file, sample_metadata());
+    for (const Msg& m : window_messages(0)) writer.record(m.header, m.payload.data());
+    writer.flush();
+    self.signal_ready();
+    pause();
+  });
+  ASSERT_TRUE(child.started());
+  ASSERT_TRUE(child.wait_ready()) << "the writer died before its first flush";
+  TraceReader reader(file);
+  expect_trace_holds(reader, window_messages(0));
 }
 
 }  // namespace
