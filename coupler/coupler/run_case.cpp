@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -154,9 +155,14 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
   std::vector<char*> argv;
   for (auto& a : cmd) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // mpirun's own messages (and the coupler's stderr) go to a log that is read
+  // back below to name the participant behind a failed rank.
+  const std::string mpirun_log = (fs::path(run_directory(config)) / "logs" / "mpirun.log").string();
   const pid_t pid = ::fork();
   if (pid < 0) throw UserError("cannot start mpirun: fork failed");
   if (pid == 0) {
+    const int log = ::open(mpirun_log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (log >= 0) ::dup2(log, 2);
     ::execvp("mpirun", argv.data());
     std::fprintf(stderr, "pfc: cannot execute mpirun (Debian: openmpi-bin): %s\n", std::strerror(errno));
     ::_exit(127);
@@ -165,7 +171,25 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
   ::waitpid(pid, &status, 0);
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   if (code != 0) {
+    std::ifstream in(mpirun_log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::fprintf(stderr, "%s", text.c_str());
     std::fprintf(stderr, "pfc: the MPI job of run '%s' failed (mpirun exit code %d)\n", config.name.c_str(), code);
+    // With one process per application, world rank r is the coupler (0) or participant r-1.
+    std::smatch m;
+    if (std::regex_search(text, m, std::regex(R"(process rank (\d+) with PID \d+ on node \S+ exited on signal (\d+))")) ||
+        std::regex_search(text, m, std::regex(R"(Process name: \[\[\d+,\d+\],(\d+)\]\s+Exit code:\s+(\d+))"))) {
+      const int rank = std::stoi(m[1]);
+      const bool signal = m.str(0).find("signal") != std::string::npos;
+      const std::string who = rank == 0 ? std::string("the coupler (pfc serve)")
+                              : rank <= static_cast<int>(config.participants.size())
+                                  ? "participant '" + config.participants[rank - 1].name + "'"
+                                  : "rank " + std::to_string(rank);
+      std::fprintf(stderr, "pfc: %s %s %s first; mpirun then stopped the whole job\n", who.c_str(),
+                   signal ? "was killed by signal" : "exited with code", m.str(2).c_str());
+    }
+    if (config.trace.enabled)
+      std::fprintf(stderr, "  the trace up to the last completed window is in %s\n", config.trace.file.c_str());
     for (const auto& p : config.participants) {
       std::ifstream in(log_path(config, p.name));
       std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

@@ -61,7 +61,7 @@ struct TraceReader::Impl {
   }
   [[noreturn]] void not_a_trace(const std::string& what) const {
     throw UserError("'" + path + "' is not a pfc trace (" + what +
-                    "); pass a file written by `pfc run` with tracing enabled");
+                    "); pass the trace file of a `pfc run` whose case has `trace: enabled: true`");
   }
 
   void open() {
@@ -300,13 +300,14 @@ std::string TraceReader::summary() const {
   if (m.rows_in_file > m.headers.size())
     line(fmt::format("            {} more were recorded after the last flush and are incomplete",
                      m.rows_in_file - m.headers.size()));
+  if (!per_kind.empty()) line("per kind      messages");
   for (const auto& [kind, count] : per_kind)
-    line(fmt::format("  {:<12} {:>10}", protocol::to_string(static_cast<protocol::MessageKind>(kind)),
+    line(fmt::format("  {:<12} {:>8}", protocol::to_string(static_cast<protocol::MessageKind>(kind)),
                      count));
   if (!per_field.empty()) {
-    line("per field   messages       payload");
+    line("per field     messages      payload");
     for (const auto& [field, use] : per_field)
-      line(fmt::format("  {:<12} {:>10} {:>12}", m.field_name(field), use.count,
+      line(fmt::format("  {:<12} {:>8} {:>12}", m.field_name(field), use.count,
                        human_bytes(use.bytes)));
   }
   if (sync_points.empty())

@@ -249,3 +249,27 @@ TEST(CoupledRunFaults, HandshakeRefusesParticipantWhoseFieldsDifferFromTheCase) 
             std::string::npos)
       << r.output;
 }
+
+TEST(CoupledRunFaults, KilledParticipantInAnMpiJobIsNamedAndTheTraceStaysReadable) {
+  CaseOptions o;
+  o.transport = "mpi";
+  o.timeout = 5;
+  o.elements = 1000;
+  o.windows = 60;
+  o.extra_args["dem"] = "--die-at-window, \"30\"";
+  const auto dir = write_case("mpi-killed", o);
+  const auto r = run_pfc(dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LT(r.seconds, o.timeout + 10);
+  // mpirun stops the whole job when one process dies; pfc names the participant behind the rank.
+  EXPECT_NE(r.output.find("participant 'dem' was killed by signal 9"), std::string::npos) << r.output;
+  pfc::trace::TraceReader trace((dir / "trace.h5").string());
+  std::uint64_t data = 0, last = 0;
+  for (std::size_t i = 0; i < trace.size(); ++i)
+    if (trace.header(i).kind == MessageKind::data) {
+      ++data;
+      last = std::max(last, trace.header(i).sync_point);
+    }
+  EXPECT_EQ(data, 30u * 5) << "the 30 completed windows";
+  EXPECT_EQ(last, 29u);
+}
