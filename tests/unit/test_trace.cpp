@@ -333,10 +333,11 @@ TEST_F(TraceSummary, NamesFieldsKindsAndSyncPoints) {
 
 // --- Crash safety -----------------------------------------------------------
 
-// The windows a writer records in the crash tests: a large array (written
-// straight to the file), a small one (staged) and an empty message.
+// The windows a writer records in the crash tests: an array large enough to
+// be written straight to the file (320 kB), a small one (staged) and an empty
+// message.
 std::vector<Msg> window_messages(std::uint64_t w) {
-  return {make_message(MessageKind::data, ElementType::f64, {100000}, 3 * w, w, 0),
+  return {make_message(MessageKind::data, ElementType::f64, {40000}, 3 * w, w, 0),
           make_message(MessageKind::data, ElementType::f32, {17}, 3 * w + 1, w, 1),
           make_message(MessageKind::ack, ElementType::none, {}, 3 * w + 2, w)};
 }
@@ -430,7 +431,7 @@ TEST_F(TraceCrash, KillAfterFlushLeavesExactlyTheFlushedMessages) {
 TEST_F(TraceCrash, KillAtAnyMomentLeavesAReadablePrefix) {
   std::vector<std::vector<Msg>> windows;  // made before the fork, for child and parent
   for (std::uint64_t w = 0; w < 50; ++w) windows.push_back(window_messages(w));
-  for (int delay_ms : {5, 40, 150}) {
+  for (int delay_ms : {5, 20, 60}) {
     const std::string file = path("crash-" + std::to_string(delay_ms) + ".h5");
     Child child([&](Child& self) {
       TraceWriter writer(file, sample_metadata());
@@ -459,8 +460,10 @@ TEST_F(TraceCrash, KillAtAnyMomentLeavesAReadablePrefix) {
   }
 }
 
+using TraceLive = TraceTest;
+
 // A trace can be read while its writer is still running (SWMR reader).
-TEST_F(TraceCrash, ReadWhileTheWriterRuns) {
+TEST_F(TraceLive, ReadWhileTheWriterRuns) {
   const std::string file = path("live.h5");
   Child child([&](Child& self) {
     TraceWriter writer(file, sample_metadata());
