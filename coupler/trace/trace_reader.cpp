@@ -196,23 +196,8 @@ struct TraceReader::Impl {
       if (r.seq != headers.size() || (r.kind == 0 && r.version == 0) ||
           r.payload_offset > payload_extent || r.payload_bytes > payload_extent - r.payload_offset)
         break;
-      protocol::Header h;
-      h.version = r.version;
-      h.kind = static_cast<protocol::MessageKind>(r.kind);
-      h.sender = r.sender;
-      h.receiver = r.receiver;
-      h.field = r.field;
-      h.sync_point = r.sync_point;
-      h.time = r.time;
-      h.element_type = static_cast<protocol::ElementType>(r.element_type);
-      h.rank = r.rank;
-      h.flags = r.flags;
-      for (int i = 0; i < protocol::kMaxRank; ++i) h.shape[i] = r.shape[i];
-      h.payload_bytes = r.payload_bytes;
-      h.payload_checksum = r.payload_checksum;
-      h.header_checksum = r.header_checksum;
-      headers.push_back(h);
-      offsets.push_back(r.payload_offset);
+      headers.push_back(detail::header_of(r));
+      offsets.push_back(std::uint64_t{r.payload_offset});
     }
   }
 

@@ -17,8 +17,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include <cstring>
 #include <exception>
+#include <string>
+#include <vector>
 
 #include "hdf5_handle.hpp"
 #include "pfc/core/assert.hpp"
@@ -61,8 +62,9 @@ struct TraceWriter::Impl {
   std::uint64_t written_bytes = 0;  // bytes of /payload in the file
 
   bool in_message = false;
-  Row current{};
-  std::uint64_t current_appended = 0;  // payload bytes of `current` received so far
+  protocol::Header current;            // the message being recorded
+  std::uint64_t current_offset = 0;    // where its payload starts in /payload
+  std::uint64_t current_appended = 0;  // payload bytes of it received so far
 
   std::uint64_t recorded_messages = 0;
   std::uint64_t recorded_bytes = 0;
@@ -203,24 +205,8 @@ void TraceWriter::begin_message(const protocol::Header& header) {
   Impl& m = *impl_;
   PFC_ASSERT(!m.in_message, "trace '{}': begin_message while message {} is unfinished", m.path,
              m.recorded_messages);
-  Row& r = m.current;
-  r = Row{};
-  r.seq = m.recorded_messages;
-  r.kind = static_cast<std::uint16_t>(header.kind);
-  r.sender = header.sender;
-  r.receiver = header.receiver;
-  r.field = header.field;
-  r.sync_point = header.sync_point;
-  r.time = header.time;
-  r.element_type = static_cast<std::uint8_t>(header.element_type);
-  r.rank = header.rank;
-  for (int i = 0; i < protocol::kMaxRank; ++i) r.shape[i] = header.shape[i];
-  r.payload_bytes = header.payload_bytes;
-  r.payload_checksum = header.payload_checksum;
-  r.payload_offset = m.written_bytes + m.staged.size();
-  r.version = header.version;
-  r.flags = header.flags;
-  r.header_checksum = header.header_checksum;
+  m.current = header;
+  m.current_offset = m.written_bytes + m.staged.size();
   m.current_appended = 0;
   m.in_message = true;
 }
@@ -230,7 +216,7 @@ void TraceWriter::append_payload(const void* data, std::size_t bytes) {
   PFC_ASSERT(m.in_message, "trace '{}': append_payload outside a message", m.path);
   PFC_ASSERT(m.current_appended + bytes <= m.current.payload_bytes,
              "trace '{}': message {} gets more payload ({} + {} bytes) than its header says ({})",
-             m.path, m.current.seq, m.current_appended, bytes, m.current.payload_bytes);
+             m.path, m.recorded_messages, m.current_appended, bytes, m.current.payload_bytes);
   if (bytes == 0) return;
   PFC_ASSERT(data != nullptr, "trace '{}': null payload of {} bytes", m.path, bytes);
   QuietErrors quiet;
@@ -250,9 +236,9 @@ void TraceWriter::end_message() {
   PFC_ASSERT(m.in_message, "trace '{}': end_message outside a message", m.path);
   PFC_ASSERT(m.current_appended == m.current.payload_bytes,
              "trace '{}': message {} ended after {} payload bytes, its header says {}", m.path,
-             m.current.seq, m.current_appended, m.current.payload_bytes);
+             m.recorded_messages, m.current_appended, m.current.payload_bytes);
   m.in_message = false;
-  m.pending_rows.push_back(m.current);
+  m.pending_rows.push_back(detail::make_row(m.current, m.recorded_messages, m.current_offset));
   ++m.recorded_messages;
   m.recorded_bytes += m.current.payload_bytes;
   if (m.pending_rows.size() >= kMaxPendingRows) {

@@ -331,6 +331,22 @@ TEST_F(TraceSummary, NamesFieldsKindsAndSyncPoints) {
     EXPECT_NE(s.find(expected), std::string::npos) << "'" << expected << "' missing in:\n" << s;
 }
 
+// Gtest runs suites named ...DeathTest first, before any other test forks.
+using TraceInvariantsDeathTest = TraceTest;
+
+TEST_F(TraceInvariantsDeathTest, PayloadShorterThanTheHeaderSaysIsABug) {
+  const std::string file = path("short.h5");
+  const Msg m = make_message(MessageKind::data, ElementType::f64, {10}, 1, 0, 0);
+  EXPECT_DEATH(
+      {
+        TraceWriter writer(file, sample_metadata());
+        writer.begin_message(m.header);
+        writer.append_payload(m.payload.data(), 79);
+        writer.end_message();
+      },
+      "ended after 79 payload bytes, its header says 80");
+}
+
 // --- Crash safety -----------------------------------------------------------
 
 // The windows a writer records in the crash tests: an array large enough to
