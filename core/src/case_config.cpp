@@ -625,9 +625,10 @@ void read_trace(const MapView& root, TraceConfig& trace, Context& ctx) {
 
 void read_participant(const Item& item, ParticipantConfig& p, ParticipantSource& source, const CaseConfig& config,
                       Context& ctx) {
-  const MapView map(item, {"name", "role", "executable", "args", "working_directory", "dt", "offers", "needs"},
+  const MapView map(item, {"name", "role", "executable", "args", "working_directory", "dt", "offers", "needs",
+                           "setup", "env"},
                     "a participant: a mapping with keys name, role, executable, dt, and optionally args, "
-                    "working_directory, offers, needs",
+                    "working_directory, offers, needs, setup, env",
                     ctx.problems);
   source.item = item;
   if (!map.valid()) return;
@@ -654,6 +655,23 @@ void read_participant(const Item& item, ParticipantConfig& p, ParticipantSource&
     if (auto list = read_string_list(*args, "a list of arguments, e.g. [--elements, \"100000\"]", ctx.problems))
       for (const auto& [arg, arg_item] : *list)
         if (auto expanded = substitute(arg_item, arg, ctx.vars, ctx.problems)) p.args.push_back(*expanded);
+
+  if (const auto setup = map.get("setup"))
+    if (auto list = read_string_list(*setup, "a list of shell commands, e.g. [blockMesh]", ctx.problems))
+      for (const auto& [cmd, cmd_item] : *list)
+        if (auto expanded = substitute(cmd_item, cmd, ctx.vars, ctx.problems)) p.setup.push_back(*expanded);
+  if (const auto env = map.get("env"))
+    if (auto list = read_string_list(*env, "a list of NAME=value strings, e.g. [\"OMP_NUM_THREADS=1\"]", ctx.problems))
+      for (const auto& [entry, entry_item] : *list) {
+        const auto eq = entry.find('=');
+        if (eq == std::string::npos || eq == 0) {
+          ctx.problems.add(entry_item.mark, entry_item.path, fmt::format("'{}' is not NAME=value", entry),
+                           "write each variable as NAME=value");
+          continue;
+        }
+        if (auto expanded = substitute(entry_item, entry.substr(eq + 1), ctx.vars, ctx.problems))
+          p.env.emplace_back(entry.substr(0, eq), *expanded);
+      }
 
   p.working_directory = ctx.case_dir.string();
   if (const auto wd = map.get("working_directory"))

@@ -61,15 +61,38 @@ std::vector<std::pair<std::string, std::string>> participant_environment(const C
                                                                         const ParticipantConfig& p,
                                                                         const std::string& transport,
                                                                         const std::string& endpoint) {
-  return {{"PFC_PARTICIPANT", p.name},
-          {"PFC_TRANSPORT", transport},
-          {"PFC_ENDPOINT", endpoint},
-          {"PFC_CASE", config.path},
-          {"PFC_TIMEOUT", fmt::format("{}", config.transport.timeout)}};
+  std::vector<std::pair<std::string, std::string>> env{{"PFC_PARTICIPANT", p.name},
+                                                       {"PFC_TRANSPORT", transport},
+                                                       {"PFC_ENDPOINT", endpoint},
+                                                       {"PFC_CASE", config.path},
+                                                       {"PFC_TIMEOUT", fmt::format("{}", config.transport.timeout)}};
+  env.insert(env.end(), p.env.begin(), p.env.end());
+  return env;
 }
 
 std::string log_path(const CaseConfig& config, const std::string& name) {
   return (fs::path(run_directory(config)) / "logs" / (name + ".log")).string();
+}
+
+// Each participant's setup commands (e.g. blockMesh), in its folder with its
+// environment, before anything starts; output to its log.
+void run_setup(const CaseConfig& config) {
+  for (const auto& p : config.participants) {
+    if (p.setup.empty()) continue;
+    const std::string log = log_path(config, p.name) + ".setup";
+    std::ofstream(log, std::ios::trunc).close();
+    for (const auto& cmd : p.setup) {
+      std::string exports;
+      for (const auto& [k, v] : p.env) exports += "export " + k + "='" + v + "'; ";
+      const std::string line = "cd '" + p.working_directory + "' && { " + exports + cmd + " ; } >> '" + log + "' 2>&1";
+      std::printf("pfc: setup of '%s': %s\n", p.name.c_str(), cmd.c_str());
+      std::fflush(stdout);
+      const int status = std::system(line.c_str());
+      if (status != 0)
+        throw UserError(fmt::format("participant '{}': setup command '{}' failed (status {}) in {}; its output is in {}",
+                                    p.name, cmd, status, p.working_directory, log));
+    }
+  }
 }
 
 // A ZeroMQ run: the coupler in this process, the participants as children.
@@ -147,6 +170,7 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
     // Each participant's output goes to its log; its name reaches it through env.
     cmd.push_back(":");
     cmd.insert(cmd.end(), env.begin(), env.end());
+    for (const auto& [k, v] : p.env) cmd.insert(cmd.end(), {"-x", k + "=" + v});
     cmd.insert(cmd.end(), {"-np", "1", "-wdir", p.working_directory, "/bin/sh", "-c",
                            "log=$1; shift; exec \"$@\" >\"$log\" 2>&1", "sh", log_path(config, p.name), "env",
                            "PFC_PARTICIPANT=" + p.name, p.executable});
@@ -207,6 +231,7 @@ std::string run_directory(const CaseConfig& config) { return (fs::path(config.di
 
 int run_case(const CaseConfig& config, const RunOptions& options) {
   fs::create_directories(fs::path(run_directory(config)) / "logs");
+  run_setup(config);
   if (config.transport.type == "mpi") return run_mpi(config, options);
   return run_zmq(config, options);
 }

@@ -745,3 +745,22 @@ TEST_F(CaseConfigReport, ListsEveryProblemOnePerLineInFileOrder) {
 }
 
 }  // namespace
+
+TEST_F(CaseConfigLoad, ReadsSetupCommandsAndEnvironment) {
+  const auto c = load(replaced(kValidCase, "    offers: [forces]\n",
+                               "    offers: [forces]\n    setup: [blockMesh, \"echo ${HOME}\"]\n"
+                               "    env: [\"WM_PROJECT_DIR=/usr/share/openfoam\"]\n"));
+  const auto& fluid = c.participants[0];
+  ASSERT_EQ(fluid.setup.size(), 2u);
+  EXPECT_EQ(fluid.setup[0], "blockMesh");
+  EXPECT_EQ(fluid.setup[1], std::string("echo ") + std::getenv("HOME"));
+  ASSERT_EQ(fluid.env.size(), 1u);
+  EXPECT_EQ(fluid.env[0].first, "WM_PROJECT_DIR");
+  EXPECT_EQ(fluid.env[0].second, "/usr/share/openfoam");
+}
+
+TEST_F(CaseConfigParticipants, EnvironmentEntryWithoutEqualsSignIsNamed) {
+  const auto message =
+      error_of(replaced(kValidCase, "    offers: [forces]\n", "    offers: [forces]\n    env: [JUSTANAME]\n"));
+  EXPECT_THAT(message, HasSubstr("participants[0].env[0]: 'JUSTANAME' is not NAME=value; write each variable as NAME=value"));
+}

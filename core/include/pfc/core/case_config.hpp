@@ -18,6 +18,8 @@ struct ParticipantConfig {
   int substeps = 1;                 // window / dt, an integer (checked)
   std::vector<std::string> offers;  // fields it writes
   std::vector<std::string> needs;   // fields it reads
+  std::vector<std::string> setup;   // shell commands run in working_directory before it starts (e.g. blockMesh)
+  std::vector<std::pair<std::string, std::string>> env;  // extra environment variables
 };
 
 struct TransportConfig {
