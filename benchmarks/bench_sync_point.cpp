@@ -149,7 +149,17 @@ Results segment_stats(const Plan& plan, const std::vector<Clock::time_point>& st
 // ---------------------------------------------------------------------------
 // Processes
 
-std::string self_path() { return fs::read_symlink("/proc/self/exe").string(); }
+// The program the other processes run. The driver copies itself into its work
+// folder first, so a rebuild during the run (other people build on this machine)
+// cannot swap or delete the binary under it.
+std::string& self_path_storage() {
+  static std::string path;
+  return path;
+}
+std::string self_path() {
+  if (self_path_storage().empty()) self_path_storage() = fs::read_symlink("/proc/self/exe").string();
+  return self_path_storage();
+}
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& log_file) {
   const int log = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
@@ -211,7 +221,8 @@ void send_frames(zmq::socket_t& s, const std::byte* data, std::size_t bytes) {
 void receive_frames(zmq::socket_t& s, std::byte* data, std::size_t bytes) {
   for (std::size_t off = 0; off < bytes;) {
     const auto r = s.recv(zmq::mutable_buffer(data + off, bytes - off), zmq::recv_flags::none);
-    if (!r || r->truncated()) throw pfc::UserError("raw zmq: more bytes than expected");
+    if (!r) throw pfc::UserError("raw zmq: nothing received for 60 s (the other process failed?)");
+    if (r->truncated()) throw pfc::UserError("raw zmq: more bytes than expected");
     off += r->size;
   }
 }
@@ -220,6 +231,7 @@ int raw_zmq_echo_main(const std::string& endpoint, const Plan& plan) {
   zmq::context_t context(1);
   zmq::socket_t s(context, zmq::socket_type::pair);
   s.set(zmq::sockopt::linger, 1000);
+  s.set(zmq::sockopt::rcvtimeo, 60000);
   s.connect(endpoint);
   std::vector<std::byte> buffer(plan.max_size() * sizeof(double));
   for (std::size_t seg = 0; seg < plan.sizes.size(); ++seg)
@@ -234,6 +246,7 @@ Results raw_zmq(const Plan& plan, const std::string& protocol, const std::string
   zmq::context_t context(1);
   zmq::socket_t s(context, zmq::socket_type::pair);
   s.set(zmq::sockopt::linger, 1000);
+  s.set(zmq::sockopt::rcvtimeo, 60000);
   s.bind(protocol == "tcp" ? std::string("tcp://127.0.0.1:*") : "ipc://" + dir + "/raw.ipc");
   const std::string endpoint = s.get(zmq::sockopt::last_endpoint);
   const std::string log = dir + "/raw-zmq-" + protocol + ".log";
@@ -785,6 +798,25 @@ int driver_main(const DriverOptions& o) {
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
 
   std::fprintf(stderr, "bench_sync_point: work folder %s\n", dir.c_str());
+  {
+    const std::string copy = dir + "/bench_sync_point";
+    fs::copy_file("/proc/self/exe", copy);
+    fs::permissions(copy, fs::perms::owner_all);
+    self_path_storage() = copy;
+  }
+  struct Cleanup {
+    std::string dir;
+    bool keep;
+    bool ok = false;
+    ~Cleanup() {
+      if (keep || !ok) {
+        std::fprintf(stderr, "bench_sync_point: case files and logs are in %s\n", dir.c_str());
+        return;
+      }
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{dir, o.keep};
   const Results copy = memcpy_figures(plan, quick ? 5 : 15);
   std::vector<Row> rows;
   for (const auto& label : o.transports) {
@@ -810,10 +842,7 @@ int driver_main(const DriverOptions& o) {
   }
   std::fprintf(stderr, "[%6.1f s] done\n", elapsed());
   print_report(rows, trace_alone, quick, o.tuned, elapsed());
-  if (!o.keep) {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
+  cleanup.ok = true;
   return 0;
 }
 

@@ -1,0 +1,417 @@
+// pfc-liggghts: the DEM participant. It links libliggghts (unmodified) and drives
+// the user's own LIGGGHTS input script. Per coupling window it
+//   1. applies the hydrodynamic forces received from the fluid to the particles,
+//      by tag (fix couple/cfd/force, or couple/cfd/force/implicit),
+//   2. runs the window's DEM steps (`run N pre no post no`, in chunks with heartbeats),
+//   3. gathers x, v and radius by tag and sends particle_state [N, 8].
+// What the script must contain and what is exchanged: docs/dem-adapter.md.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <mpi.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+#include "liggghts_session.hpp"
+#include "pfc/client/participant.hpp"
+#include "pfc/core/case_config.hpp"
+#include "pfc/core/user_error.hpp"
+#include "script_check.hpp"
+
+namespace fs = std::filesystem;
+using pfc::UserError;
+using pfc::client::Participant;
+using pfc::dem::Coupling;
+using pfc::dem::Liggghts;
+using pfc::dem::TagArray;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr const char* kRole = "dem";
+constexpr const char* kState = "particle_state";
+constexpr const char* kForces = "particle_forces";
+constexpr const char* kImplicit = "particle_drag_implicit";
+constexpr int kStateColumns = 8;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// What an exit() in the middle of LIGGGHTS (its Error::all) needs to report the
+// failure to the coupler: LIGGGHTS does not return after an error.
+struct ExitReport {
+  std::unique_ptr<Participant> participant;
+  std::optional<pfc::client::ConnectOptions> connect;  // set when started by `pfc run`
+  std::vector<std::string> offers, needs;
+  std::string log_file, screen_file;
+  std::string activity;  // what LIGGGHTS is doing, for the message
+  bool liggghts_running = false;
+  bool coupler_stopped = false;  // the coupler ended the run: nothing to report back
+};
+ExitReport& exit_report() {
+  static ExitReport r;
+  return r;
+}
+
+bool mpi_finalized() {
+  int done = 0;
+  MPI_Finalized(&done);
+  return done != 0;
+}
+
+// Prints the message and stops the run through the coupler: with the open
+// connection, or, before connecting, by connecting just to report it (so that
+// `pfc run` shows the message itself, not only an exit code).
+void report_failure(const std::string& message) {
+  std::fprintf(stderr, "pfc-liggghts: %s\n", message.c_str());
+  std::fflush(stderr);
+  ExitReport& r = exit_report();
+  try {
+    if (!r.participant && r.connect && r.connect->transport != "mpi")
+      r.participant = std::make_unique<Participant>(kRole, r.offers, r.needs, *r.connect);
+    if (r.participant && !r.coupler_stopped && !(r.connect && r.connect->transport == "mpi" && mpi_finalized())) r.participant->fail(message);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pfc-liggghts: could not report this to the coupler: %s\n", e.what());
+  }
+  // Closing the connection lets the last message leave before the process ends.
+  if (!(r.connect && r.connect->transport == "mpi" && mpi_finalized())) r.participant.reset();
+  else r.participant.release();  // MPI is gone: nothing can be closed cleanly any more
+}
+
+// LIGGGHTS ended the process (exit() or MPI_Abort) while at work: that is its
+// error stop. Reports what it wrote about the error.
+void report_liggghts_stop() {
+  ExitReport& r = exit_report();
+  if (!r.liggghts_running) return;
+  r.liggghts_running = false;
+  const std::string error = pfc::dem::error_report(r.screen_file, r.log_file);
+  std::error_code ec;
+  std::string files = fs::absolute(r.log_file, ec).string();
+  if (r.screen_file != "-" && r.screen_file != "/dev/null") files += " and " + fs::absolute(r.screen_file, ec).string();
+  report_failure(fmt::format("LIGGGHTS stopped with an error {}: {}; see its output in {}", r.activity,
+                             error.empty() ? std::string("(it wrote no ERROR line)") : error, files));
+}
+
+void on_exit() { report_liggghts_stop(); }
+
+// MPI for LIGGGHTS (and the mpi transport): initialised here unless already, finalised at the end.
+struct MpiSession {
+  void init() {
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (initialised) return;
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    owns = true;
+  }
+  ~MpiSession() {
+    if (owns && !mpi_finalized()) MPI_Finalize();
+  }
+  bool owns = false;
+};
+
+// The DEM substeps per window from the case file, for the lines the script check
+// suggests; 0 when unknown.
+int substeps_from_case(const std::optional<pfc::client::ConnectOptions>& connect) {
+  if (!connect || connect->case_file.empty()) return 0;
+  try {
+    const std::string bin = fs::read_symlink("/proc/self/exe").parent_path().string();
+    const pfc::CaseConfig config = pfc::load_case(connect->case_file, {{"pfc_bin", bin}});
+    if (const auto* me = config.find_participant(connect->participant)) return me->substeps;
+  } catch (const std::exception&) {
+  }
+  return 0;
+}
+
+const char* column_name(int width, int column) {
+  static const char* state[] = {"tag", "x", "y", "z", "vx", "vy", "vz", "radius"};
+  static const char* vec[] = {"fx", "fy", "fz"};
+  static const char* drag[] = {"Ksl", "ufx", "ufy", "ufz"};
+  if (width == kStateColumns) return state[column];
+  if (width == 3) return vec[column];
+  return drag[column];
+}
+
+const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
+
+class DemAdapter {
+ public:
+  DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling,
+             const pfc::client::ConnectOptions& connect)
+      : p_(participant), lmp_(lmp), script_(script), case_file_(connect.case_file), coupling_(coupling) {
+    const auto timeout = connect.timeout;
+    // A chunk of DEM steps takes at most this long between two heartbeats.
+    chunk_seconds_ = std::clamp(std::chrono::duration<double>(timeout).count() / 8, 0.05, 5.0);
+  }
+
+  // The DEM must advance exactly one coupling window per window.
+  void check_timestep() const {
+    const auto& w = p_.welcome();
+    const double dt = lmp_.timestep();
+    const double covered = dt * w.substeps;
+    if (std::abs(covered - w.window) <= 1e-9 * w.window) return;
+    const double steps = w.window / dt;
+    const bool whole = std::abs(steps - std::round(steps)) <= 1e-9 * steps && std::round(steps) >= 1;
+    const std::string case_file = case_file_.empty() ? std::string("the case file") : case_file_;
+    throw UserError(fmt::format(
+        "participant '{}': the LIGGGHTS script {} sets the DEM timestep {:.9g} s, and {} steps of it (the "
+        "participant's substeps per window, window / dt in the case file) make {:.9g} s, not the coupling window "
+        "{:.9g} s: set `timestep {:.9g}` in {}{}",
+        p_.name(), script_, dt, w.substeps, covered, w.window, w.window / w.substeps, script_,
+        whole ? fmt::format(", or dt: {:.9g} for participant '{}' in {} ({} DEM steps per window)", dt, p_.name(),
+                            case_file, static_cast<long long>(std::round(steps)))
+              : std::string()));
+  }
+
+  void run() {
+    const auto& w0 = p_.welcome();
+    std::printf("pfc-liggghts '%s': script %s, %s coupling, DEM timestep %.9g s, %d DEM steps per window of %.9g s, "
+                "%lld particles (max tag %d) at t = %.9g s\n",
+                p_.name().c_str(), script_.c_str(), implicit() ? "implicit" : "explicit", lmp_.timestep(),
+                w0.substeps, w0.window, lmp_.natoms(), lmp_.max_tag(), lmp_.time());
+    std::fflush(stdout);
+    pfc::client::Window w;
+    const auto started = Clock::now();
+    for (;;) {
+      try {
+        if (!p_.next_window(w)) break;
+      } catch (const UserError&) {
+        exit_report().coupler_stopped = true;  // the coupler stopped the run (its message says why)
+        throw;
+      }
+      exit_report().activity = fmt::format("in window {} (t = {:.9g} s)", w.index, w.time);
+      auto t0 = Clock::now();
+      apply_received(w);
+      exchange_seconds_ += seconds_since(t0);
+      run_substeps(w.substeps);
+      t0 = Clock::now();
+      send_state(w);
+      exchange_seconds_ += seconds_since(t0);
+      p_.finish_window();
+      ++windows_;
+    }
+    std::printf("pfc-liggghts '%s': %llu windows, %lld DEM steps, %zu particles at the end (max tag %d); "
+                "%.3f s in all: %.3f s in LIGGGHTS runs (%llu of them), %.3f s applying and gathering particle data\n",
+                p_.name().c_str(), static_cast<unsigned long long>(windows_), steps_, sent_tags_.size(),
+                lmp_.max_tag(), seconds_since(started), run_seconds_, static_cast<unsigned long long>(runs_),
+                exchange_seconds_);
+  }
+
+ private:
+  bool implicit() const { return coupling_ == Coupling::implicit_drag; }
+
+  // Checks shape and values of a per-particle array the fluid sent for the rows
+  // of the last particle_state; returns its values.
+  const double* checked_rows(const pfc::client::FieldView& view, const char* field, int width,
+                             const pfc::client::Window& w) const {
+    const auto& h = *view.header;
+    const std::uint64_t n = sent_tags_.size();
+    if (h.element_type != pfc::protocol::ElementType::f64 || h.rank != 2 || h.shape[0] != n ||
+        h.shape[1] != static_cast<std::uint64_t>(width)) {
+      std::string shape;
+      for (int i = 0; i < h.rank; ++i) shape += (i ? ", " : "") + std::to_string(h.shape[i]);
+      throw UserError(fmt::format(
+          "participant '{}': field {} received at sync point {} (produced in window {}) is {} [{}], expected f64 "
+          "[{}, {}]: one row per particle of the last particle_state sent ({} particles), in its row order "
+          "(protocols/fields.md)",
+          p_.name(), field, w.index, h.sync_point, pfc::protocol::to_string(h.element_type), shape, n, width, n));
+    }
+    const double* v = view.f64();
+    for (std::uint64_t i = 0; i < n; ++i)
+      for (int c = 0; c < width; ++c)
+        if (!std::isfinite(v[i * width + c]))
+          throw UserError(fmt::format(
+              "participant '{}': field {} received at sync point {} (t = {:.9g} s, produced in window {}) holds {} "
+              "in {} of particle tag {} (row {} of {}); the fluid's value is invalid: check the fluid participant "
+              "and its log",
+              p_.name(), field, w.index, w.time, h.sync_point, kind_of(v[i * width + c]), column_name(width, c),
+              sent_tags_[i], i, n));
+    return v;
+  }
+
+  // Sets a LIGGGHTS per-particle property from the rows received, by the tag
+  // each row had in the last particle_state. Rows of particles deleted since are
+  // dropped; particles inserted since get 0 until the fluid has seen them.
+  void scatter_by_tag(const double* values, int stride, int first_column, const char* name, const char* type,
+                      TagArray& a) {
+    const int max_tag = lmp_.max_tag();
+    a.resize(max_tag);
+    for (std::size_t i = 0; i < sent_tags_.size(); ++i) {
+      const int tag = sent_tags_[i];
+      if (tag > max_tag) continue;
+      for (int c = 0; c < a.width(); ++c) a.row(tag)[c] = values[i * stride + first_column + c];
+    }
+    lmp_.scatter(name, type, a);
+  }
+
+  void apply_received(const pfc::client::Window& w) {
+    // The data of one window is applied once: an older message still in the
+    // inbox belongs to an older particle_state.
+    if (p_.has(kForces)) {
+      const auto view = p_.read(kForces);
+      if (view.header->sync_point != applied_forces_) {
+        const double* f = checked_rows(view, kForces, 3, w);
+        scatter_by_tag(f, 3, 0, "dragforce", "vector-atom", force_);
+        applied_forces_ = view.header->sync_point;
+      }
+    }
+    if (implicit() && p_.has(kImplicit)) {
+      const auto view = p_.read(kImplicit);
+      if (view.header->sync_point != applied_implicit_) {
+        const double* d = checked_rows(view, kImplicit, 4, w);
+        scatter_by_tag(d, 4, 0, "Ksl", "scalar-atom", ksl_);
+        scatter_by_tag(d, 4, 1, "uf", "vector-atom", uf_);
+        applied_implicit_ = view.header->sync_point;
+      }
+    }
+  }
+
+  // The window's DEM steps, in chunks short enough for a heartbeat in between.
+  void run_substeps(int substeps) {
+    long long left = substeps;
+    if (chunk_ <= 0) chunk_ = std::min<long long>(substeps, 10);  // the first chunk measures the speed
+    while (left > 0) {
+      const long long n = std::min(chunk_, left);
+      const auto t0 = Clock::now();
+      lmp_.run(n);
+      const double seconds = seconds_since(t0);
+      run_seconds_ += seconds;
+      ++runs_;
+      steps_ += n;
+      left -= n;
+      p_.heartbeat();
+      const double per_step = std::max(seconds / static_cast<double>(n), 1e-9);
+      chunk_ = std::clamp<long long>(static_cast<long long>(chunk_seconds_ / per_step), 1, substeps);
+    }
+  }
+
+  void send_state(const pfc::client::Window& w) {
+    lmp_.gather("x", "vector-atom", x_);
+    lmp_.gather("v", "vector-atom", v_);
+    lmp_.gather("radius", "scalar-atom", radius_);
+    const int max_tag = radius_.max_tag();
+    const std::size_t before = sent_tags_.size();
+    sent_tags_.clear();
+    state_.clear();
+    // A tag without a particle has radius 0 (LIGGGHTS zeroes what it does not fill).
+    for (int tag = 1; tag <= max_tag; ++tag) {
+      const double r = radius_.row(tag)[0];
+      if (r == 0.0) continue;
+      const double* x = x_.row(tag);
+      const double* v = v_.row(tag);
+      const double row[kStateColumns] = {static_cast<double>(tag), x[0], x[1], x[2], v[0], v[1], v[2], r};
+      for (int c = 1; c < kStateColumns; ++c)
+        if (!std::isfinite(row[c]))
+          throw UserError(fmt::format(
+              "participant '{}': particle_state to send at sync point {} (t = {:.9g} s) holds {} in {} of particle "
+              "tag {} (x, y, z = {:.6g}, {:.6g}, {:.6g}; v = {:.6g}, {:.6g}, {:.6g}); LIGGGHTS diverged: check the "
+              "DEM timestep {:.6g} s against the contact stiffness, and the forces the fluid sent",
+              p_.name(), w.index, w.time, kind_of(row[c]), column_name(kStateColumns, c), tag, x[0], x[1], x[2],
+              v[0], v[1], v[2], lmp_.timestep()));
+      state_.insert(state_.end(), row, row + kStateColumns);
+      sent_tags_.push_back(tag);
+    }
+    if (sent_tags_.size() != before || windows_ == 0) {
+      std::printf("pfc-liggghts '%s': window %llu (t = %.9g s): %zu particles (max tag %d)\n", p_.name().c_str(),
+                  static_cast<unsigned long long>(w.index), w.time + w.length, sent_tags_.size(), max_tag);
+      std::fflush(stdout);
+    }
+    p_.write(kState, pfc::protocol::ElementType::f64, {sent_tags_.size(), static_cast<std::uint64_t>(kStateColumns)},
+             state_.data());
+  }
+
+  Participant& p_;
+  Liggghts& lmp_;
+  std::string script_;
+  std::string case_file_;
+  Coupling coupling_;
+  double chunk_seconds_ = 1;
+  long long chunk_ = 0;
+  std::vector<int> sent_tags_;  // tag of each row of the last particle_state sent
+  std::vector<double> state_;
+  TagArray x_{3}, v_{3}, radius_{1}, force_{3}, ksl_{1}, uf_{3};
+  std::uint64_t applied_forces_ = pfc::protocol::kNoSyncPoint, applied_implicit_ = pfc::protocol::kNoSyncPoint;
+  std::uint64_t windows_ = 0, runs_ = 0;
+  long long steps_ = 0;
+  double run_seconds_ = 0, exchange_seconds_ = 0;
+};
+
+}  // namespace
+
+// LIGGGHTS' Error::one() ends the process with MPI_Abort, which runs no exit
+// handlers: this definition (MPI's profiling interface) reports the error first.
+extern "C" int MPI_Abort(MPI_Comm comm, int errorcode) {
+  report_liggghts_stop();
+  return PMPI_Abort(comm, errorcode);
+}
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "pfc-liggghts: the DEM participant of a pfc run; drives your LIGGGHTS input script and exchanges particle "
+      "data by tag (docs/dem-adapter.md)"};
+  std::string script, coupling_name = "explicit", log_file = "log.liggghts", screen = "screen.liggghts";
+  bool check_only = false;
+  app.add_option("--script", script, "LIGGGHTS input script (relative to the working directory)")->required();
+  app.add_option("--coupling", coupling_name,
+                 "explicit: the fluid sends particle_forces, applied by fix couple/cfd/force; implicit: it also sends "
+                 "particle_drag_implicit (Ksl, uf), applied by fix couple/cfd/force/implicit")
+      ->check(CLI::IsMember({"explicit", "implicit"}));
+  app.add_option("--log", log_file, "LIGGGHTS log file (default log.liggghts in the working directory)");
+  app.add_option("--screen", screen,
+                 "file for LIGGGHTS' screen output (default screen.liggghts in the working directory); /dev/null; or "
+                 "- for this program's output, which pfc run writes to the participant's log");
+  app.add_flag("--check", check_only,
+               "only check the script and run it up to the first coupling window, without connecting to a coupler");
+  CLI11_PARSE(app, argc, argv);
+  const Coupling coupling = coupling_name == "implicit" ? Coupling::implicit_drag : Coupling::explicit_forces;
+
+  MpiSession mpi;  // outlives everything that uses MPI, including the failure report
+  ExitReport& report = exit_report();
+  std::atexit(on_exit);
+  report.offers = {kState};
+  report.needs = {kForces};
+  if (coupling == Coupling::implicit_drag) report.needs.push_back(kImplicit);
+  report.log_file = log_file;
+  report.screen_file = screen;
+  try {
+    if (!check_only && std::getenv("PFC_PARTICIPANT")) report.connect = pfc::client::ConnectOptions::from_environment();
+    // 1. The script's text, before any LAMMPS object exists.
+    pfc::dem::check_script(script, {coupling, substeps_from_case(report.connect)});
+    if (!check_only && !report.connect)
+      throw UserError(fmt::format("the script {} passed the checks, but PFC_PARTICIPANT is not set: pfc-liggghts is a "
+                                  "participant of a coupled run, started by `pfc run CASE` from the case file; to "
+                                  "check a script alone, add --check",
+                                  script));
+
+    // 2. LIGGGHTS runs the script (before connecting: a long setup counts against
+    //    transport.connect_timeout, not the silence timeout of a window).
+    mpi.init();
+    report.activity = "while running the script " + script;
+    report.liggghts_running = true;
+    Liggghts lmp({script, log_file, screen});
+    if (check_only) {
+      std::printf("pfc-liggghts: %s is ready for coupling (%s): DEM timestep %.9g s, %lld particles (max tag %d)\n",
+                  script.c_str(), coupling_name.c_str(), lmp.timestep(), lmp.natoms(), lmp.max_tag());
+      report.liggghts_running = false;
+      return 0;
+    }
+
+    // 3. Connect, check the timestep against the window, couple.
+    report.activity = "while connecting";
+    report.participant = std::make_unique<Participant>(kRole, report.offers, report.needs, *report.connect);
+    DemAdapter adapter(*report.participant, lmp, script, coupling, *report.connect);
+    adapter.check_timestep();
+    adapter.run();
+    report.liggghts_running = false;
+    report.participant.reset();
+    return 0;
+  } catch (const UserError& e) {
+    report.liggghts_running = false;
+    report_failure(e.what());
+    return 2;
+  }
+}

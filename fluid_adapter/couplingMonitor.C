@@ -1,0 +1,33 @@
+#include "couplingMonitor.H"
+
+#include <filesystem>
+
+#include "pfc/core/user_error.hpp"
+
+namespace pfc::fluid {
+
+CouplingMonitor::CouplingMonitor(const std::string& path) {
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  file_ = std::fopen(path.c_str(), "w");
+  if (!file_) throw UserError("cannot write the monitor file " + path);
+  std::fprintf(file_,
+               "time,window,particles,outside,particle_volume,deposited_volume,moved_volume,max_solid_fraction,"
+               "pressure_drop,drag_x,drag_y,drag_z,fluid_source_x,fluid_source_y,fluid_source_z,"
+               "newton_relative_error,p_initial_residual,seconds_fluid,seconds_locate,seconds_forces\n");
+}
+
+CouplingMonitor::~CouplingMonitor() {
+  if (file_) std::fclose(file_);
+}
+
+void CouplingMonitor::write(double time, unsigned long window, const CouplingReport& r, double pressure_drop,
+                            double pressure_residual, double seconds_fluid) {
+  std::fprintf(file_, "%.9g,%lu,%zu,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3e,%.3e,%.6g,%.6g,%.6g\n",
+               time, window, r.particles, r.outside, r.particle_volume, r.deposited_volume, r.moved_volume,
+               r.max_solid_fraction, pressure_drop, r.drag_sum.x(), r.drag_sum.y(), r.drag_sum.z(),
+               r.fluid_source_sum.x(), r.fluid_source_sum.y(), r.fluid_source_sum.z(), r.newton_relative_error,
+               pressure_residual, seconds_fluid, r.seconds_locate, r.seconds_forces);
+  std::fflush(file_);
+}
+
+}  // namespace pfc::fluid

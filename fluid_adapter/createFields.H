@@ -1,0 +1,67 @@
+// Fields of the volume-averaged fluid (model A). p is kinematic (p/rho_f).
+Info<< "Reading transportProperties\n" << endl;
+IOdictionary transportProperties
+(
+    IOobject("transportProperties", runTime.constant(), mesh, IOobject::MUST_READ, IOobject::NO_WRITE)
+);
+const dimensionedScalar nu("nu", dimViscosity, transportProperties);   // kinematic viscosity [m2/s]
+const dimensionedScalar rhoFluid("rho", dimDensity, transportProperties);
+
+Info<< "Reading couplingProperties\n" << endl;
+IOdictionary couplingProperties
+(
+    IOobject("couplingProperties", runTime.constant(), mesh, IOobject::MUST_READ, IOobject::NO_WRITE)
+);
+
+#include "readGravitationalAcceleration.H"
+
+volVectorField U
+(
+    IOobject("U", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE),
+    mesh
+);
+
+volScalarField p
+(
+    IOobject("p", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE),
+    mesh
+);
+
+// Fluid volume fraction epsilon (1 without particles).
+volScalarField voidfraction
+(
+    IOobject("voidfraction", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
+    mesh,
+    dimensionedScalar("one", dimless, 1.0),
+    zeroGradientFvPatchScalarField::typeName
+);
+surfaceScalarField voidfractionf("voidfractionf", fvc::interpolate(voidfraction));
+
+// Superficial face flux: epsilon_f (U_f . S_f).
+surfaceScalarField phi
+(
+    IOobject("phi", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
+    voidfractionf*(fvc::interpolate(U) & mesh.Sf())
+);
+
+// Semi-implicit momentum source S_p/rho_f = Ksl U - KslUp [eq. 11, per unit mass of fluid]:
+// Ksl = sum over the cell's particles of w Ksl_p / (rho_f V) [1/s].
+volScalarField Ksl
+(
+    IOobject("Ksl", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
+    mesh,
+    dimensionedScalar(dimless/dimTime, Zero),
+    zeroGradientFvPatchScalarField::typeName
+);
+volVectorField KslUp
+(
+    IOobject("KslUp", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
+    mesh,
+    dimensionedVector(dimAcceleration, Zero),
+    zeroGradientFvPatchVectorField::typeName
+);
+
+label pRefCell = 0;
+scalar pRefValue = 0.0;
+setRefCell(p, pimple.dict(), pRefCell, pRefValue);
+mesh.setFluxRequired(p.name());

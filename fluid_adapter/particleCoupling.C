@@ -1,0 +1,263 @@
+#include "particleCoupling.H"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "pfc/core/user_error.hpp"
+#include "pfc/models/drag_law.hpp"
+
+namespace pfc::fluid {
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+constexpr double kPi = 3.14159265358979323846;
+double volume_of(double r) { return 4.0 / 3.0 * kPi * r * r * r; }
+}  // namespace
+
+ParticleCoupling::ParticleCoupling(const Foam::fvMesh& mesh, const Foam::dictionary& properties, double rho_f,
+                                   double nu_f)
+    : mesh_(mesh), rho_f_(rho_f), mu_f_(rho_f * nu_f) {
+  drag_law_name_ = properties.getOrDefault<Foam::word>("dragLaw", "beetstra");
+  void_fraction_name_ = properties.getOrDefault<Foam::word>("voidFractionModel", "centre");
+  solid_fraction_max_ = properties.getOrDefault<Foam::scalar>("solidFractionMax", 0.64);
+  if (!(solid_fraction_max_ > 0 && solid_fraction_max_ < 1))
+    throw UserError(fmt::format("{}: solidFractionMax {} must lie in (0, 1); the paper uses 0.64",
+                                properties.name().c_str(), solid_fraction_max_));
+  drag_law_ = models::make_drag_law(drag_law_name_);
+  void_fraction_ = make_void_fraction_model(void_fraction_name_, mesh, properties);
+}
+
+ParticleCoupling::~ParticleCoupling() = default;
+
+void ParticleCoupling::set_particles(const double* state, std::size_t n) {
+  particles_.tag.resize(n);
+  particles_.x.resize(n);
+  particles_.v.resize(n);
+  particles_.r.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* row = state + 8 * i;
+    particles_.tag[i] = row[0];
+    particles_.x[i] = Foam::vector(row[1], row[2], row[3]);
+    particles_.v[i] = Foam::vector(row[4], row[5], row[6]);
+    particles_.r[i] = row[7];
+  }
+}
+
+// Search from the cell of the previous window, then its neighbours, then the
+// mesh's octree: particles move less than a cell per window in stable runs.
+void ParticleCoupling::locate(CouplingReport& report) {
+  const auto t0 = Clock::now();
+  const std::size_t n = particles_.size();
+  cell_.assign(n, -1);
+  std::unordered_map<long long, Foam::label> now;
+  now.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Foam::point& x = particles_.x[i];
+    const auto tag = static_cast<long long>(particles_.tag[i]);
+    Foam::label found = -1;
+    const auto it = last_cell_.find(tag);
+    if (it != last_cell_.end()) {
+      const Foam::label c = it->second;
+      if (mesh_.pointInCell(x, c)) {
+        found = c;
+      } else {
+        for (const Foam::label nb : mesh_.cellCells()[c])
+          if (mesh_.pointInCell(x, nb)) {
+            found = nb;
+            break;
+          }
+      }
+    }
+    if (found < 0) found = mesh_.findCell(x);
+    cell_[i] = found;
+    if (found >= 0)
+      now[tag] = found;
+    else
+      ++report.outside;
+  }
+  last_cell_.swap(now);
+  report.particles = n;
+  report.seconds_locate += seconds_since(t0);
+}
+
+void ParticleCoupling::update_void_fraction(Foam::volScalarField& voidfraction, CouplingReport& report) {
+  locate(report);
+  const std::size_t n = particles_.size();
+  offset_.assign(n + 1, 0);
+  weights_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cell_[i] >= 0) {
+      void_fraction_->distribute(particles_.x[i], particles_.r[i], cell_[i], weights_);
+      report.particle_volume += volume_of(particles_.r[i]);
+    }
+    offset_[i + 1] = weights_.size();
+  }
+  limit_solid_fraction(report);
+
+  const auto& V = mesh_.V();
+  Foam::scalarField solid(mesh_.nCells(), 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double vp = volume_of(particles_.r[i]);
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) solid[weights_[k].cell] += weights_[k].weight * vp;
+  }
+  auto& eps = voidfraction.primitiveFieldRef();
+  for (Foam::label c = 0; c < mesh_.nCells(); ++c) {
+    const double s = solid[c] / V[c];
+    eps[c] = 1.0 - s;
+    report.deposited_volume += solid[c];
+    report.max_solid_fraction = std::max(report.max_solid_fraction, s);
+  }
+  voidfraction.correctBoundaryConditions();
+}
+
+// The paper caps the solid fraction at 0.64 and gives the excess to the
+// neighbour cells. Done here on each particle's weights, so the volume and the
+// momentum of every particle stay whole; what moved is reported.
+void ParticleCoupling::limit_solid_fraction(CouplingReport& report) {
+  const std::size_t n = particles_.size();
+  const auto& V = mesh_.V();
+  auto solid_of = [&](const std::vector<std::vector<CellWeight>>* rows) {
+    Foam::scalarField solid(mesh_.nCells(), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double vp = volume_of(particles_.r[i]);
+      if (rows)
+        for (const auto& cw : (*rows)[i]) solid[cw.cell] += cw.weight * vp;
+      else
+        for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) solid[weights_[k].cell] += weights_[k].weight * vp;
+    }
+    return solid;
+  };
+  auto overfull = [&](const Foam::scalarField& solid, Foam::label c) {
+    return solid[c] > solid_fraction_max_ * V[c] * (1 + 1e-12);
+  };
+  Foam::scalarField solid = solid_of(nullptr);
+  bool any = false;
+  for (Foam::label c = 0; c < mesh_.nCells() && !any; ++c) any = overfull(solid, c);
+  if (!any) return;
+
+  std::vector<std::vector<CellWeight>> rows(n);
+  for (std::size_t i = 0; i < n; ++i) rows[i].assign(weights_.begin() + offset_[i], weights_.begin() + offset_[i + 1]);
+  for (int pass = 0; pass < 50; ++pass) {
+    bool moved = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double vp = volume_of(particles_.r[i]);
+      std::vector<CellWeight> add;
+      for (auto& cw : rows[i]) {
+        const Foam::label c = cw.cell;
+        if (!overfull(solid, c)) continue;
+        const double keep = solid_fraction_max_ * V[c] / solid[c];
+        const double excess = cw.weight * (1 - keep);
+        cw.weight -= excess;
+        report.moved_volume += excess * vp;
+        moved = true;
+        // Share by the room each neighbour has left (evenly when none has room:
+        // the next pass moves it further).
+        const auto& nbs = mesh_.cellCells()[c];
+        double room = 0;
+        for (const Foam::label nb : nbs) room += std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0);
+        for (const Foam::label nb : nbs) {
+          const double share = room > 0 ? std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0) / room
+                                        : 1.0 / nbs.size();
+          if (share > 0) add.push_back({nb, excess * share});
+        }
+      }
+      for (const auto& a : add) {
+        bool merged = false;
+        for (auto& cw : rows[i])
+          if (cw.cell == a.cell) {
+            cw.weight += a.weight;
+            merged = true;
+            break;
+          }
+        if (!merged) rows[i].push_back(a);
+      }
+    }
+    solid = solid_of(&rows);
+    if (!moved) break;
+  }
+  weights_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    weights_.insert(weights_.end(), rows[i].begin(), rows[i].end());
+    offset_[i + 1] = weights_.size();
+  }
+}
+
+void ParticleCoupling::update_drag(const Foam::volVectorField& U, const Foam::volScalarField& voidfraction,
+                                   Foam::volScalarField& Kcell, Foam::volVectorField& KvCell) {
+  const std::size_t n = particles_.size();
+  const auto& V = mesh_.V();
+  auto& K = Kcell.primitiveFieldRef();
+  auto& Kv = KvCell.primitiveFieldRef();
+  K = 0;
+  Kv = Foam::Zero;
+  ksl_.assign(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (offset_[i] == offset_[i + 1]) continue;  // outside the mesh
+    double eps = 0;
+    Foam::vector u = Foam::Zero;
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      eps += weights_[k].weight * voidfraction[weights_[k].cell];
+      u += weights_[k].weight * U[weights_[k].cell];
+    }
+    models::DragInput in;
+    in.eps = std::min(std::max(eps, 1.0 - solid_fraction_max_), 1.0);
+    in.d_p = 2 * particles_.r[i];
+    in.rho_f = rho_f_;
+    in.mu_f = mu_f_;
+    in.slip = Foam::mag(u - particles_.v[i]);
+    ksl_[i] = drag_law_->ksl(in);
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      const Foam::label c = weights_[k].cell;
+      const double a = weights_[k].weight * ksl_[i] / (rho_f_ * V[c]);
+      K[c] += a;
+      Kv[c] += a * particles_.v[i];
+    }
+  }
+  Kcell.correctBoundaryConditions();
+  KvCell.correctBoundaryConditions();
+}
+
+void ParticleCoupling::compute_forces(const Foam::volVectorField& U, const Foam::volScalarField& p,
+                                      const Foam::volScalarField& Kcell, const Foam::volVectorField& KvCell,
+                                      std::vector<double>& forces, std::vector<double>* implicit,
+                                      CouplingReport& report) {
+  const auto t0 = Clock::now();
+  const std::size_t n = particles_.size();
+  const Foam::volVectorField gradp(Foam::fvc::grad(p));  // kinematic: times rho_f gives N/m3
+  forces.assign(3 * n, 0.0);
+  if (implicit) implicit->assign(4 * n, 0.0);
+  Foam::vector drag_sum = Foam::Zero;
+  double magnitude_sum = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (offset_[i] == offset_[i + 1]) continue;
+    Foam::vector u = Foam::Zero, gp = Foam::Zero;
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
+      u += weights_[k].weight * U[weights_[k].cell];
+      gp += weights_[k].weight * gradp[weights_[k].cell];
+    }
+    const Foam::vector drag = ksl_[i] * (u - particles_.v[i]);
+    const Foam::vector pressure = -volume_of(particles_.r[i]) * rho_f_ * gp;  // eq. 7, with buoyancy
+    drag_sum += drag;
+    magnitude_sum += Foam::mag(drag);
+    const Foam::vector f = implicit ? pressure : drag + pressure;
+    for (int d = 0; d < 3; ++d) forces[3 * i + d] = f[d];
+    if (implicit) {
+      (*implicit)[4 * i] = ksl_[i];
+      for (int d = 0; d < 3; ++d) (*implicit)[4 * i + 1 + d] = u[d];
+    }
+  }
+  // The momentum the fluid received: minus the integral of S_p = rho (Kcell U - KvCell).
+  Foam::vector source = Foam::Zero;
+  const auto& V = mesh_.V();
+  for (Foam::label c = 0; c < mesh_.nCells(); ++c)
+    source -= rho_f_ * V[c] * (Kcell[c] * U[c] - KvCell[c]);
+  report.drag_sum = drag_sum;
+  report.fluid_source_sum = source;
+  const double scale = std::max({Foam::mag(drag_sum), magnitude_sum, 1e-300});
+  report.newton_relative_error = Foam::mag(drag_sum + source) / scale;
+  report.seconds_forces += seconds_since(t0);
+}
+
+}  // namespace pfc::fluid

@@ -1,0 +1,215 @@
+/*---------------------------------------------------------------------------*\
+pfcFluidFoam: the fluid participant of pfc. An OpenFOAM (v1912) application,
+built against Debian's OpenFOAM libraries (OpenFOAM itself unmodified), that
+solves the volume-averaged incompressible Navier-Stokes equations of model A
+(He, Bayly & Hassanpour eqs. 1-2) with PIMPLE on the case's own mesh, and
+couples to the DEM through the pfc coupler:
+  receives  particle_state  [N, 8]  (tag, x, v, radius)
+  sends     particle_forces [N, 3]  (drag + pressure gradient, or pressure
+            gradient only with particle_drag_implicit [N, 4] = Ksl, uf)
+Configuration: constant/couplingProperties (dragLaw, voidFractionModel,
+solidFractionMax, coupling explicit|implicit, outsideParticles, pressureDropPatches).
+Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic), Ksl.
+\*---------------------------------------------------------------------------*/
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fmt/format.h>
+
+#include "fvCFD.H"
+#include "pimpleControl.H"
+#include "constrainHbyA.H"
+#include "constrainPressure.H"
+
+#include "couplingMonitor.H"
+#include "particleCoupling.H"
+#include "pfc/client/participant.hpp"
+#include "pfc/core/user_error.hpp"
+
+namespace
+{
+
+// OpenFOAM programs need its environment (WM_PROJECT_DIR for etc/controlDict);
+// set the Debian install's when the caller did not source its bashrc.
+void ensureOpenFOAMEnvironment()
+{
+    if (!std::getenv("WM_PROJECT_DIR"))
+    {
+        ::setenv("WM_PROJECT_DIR", "/usr/share/openfoam", 1);
+    }
+    if (!std::getenv("WM_PROJECT")) ::setenv("WM_PROJECT", "OpenFOAM", 1);
+    if (!std::getenv("WM_PROJECT_VERSION")) ::setenv("WM_PROJECT_VERSION", "v1912", 1);
+}
+
+// Mean kinematic pressure of a patch, area weighted.
+double patchMean(const Foam::volScalarField& p, const Foam::word& patch)
+{
+    const Foam::label id = p.mesh().boundaryMesh().findPatchID(patch);
+    if (id < 0) return 0;
+    const auto& magSf = p.mesh().magSf().boundaryField()[id];
+    return Foam::gSum(magSf*p.boundaryField()[id])/Foam::gSum(magSf);
+}
+
+// The first non-finite value of an array [rows, cols], as "row r column c", or "".
+std::string firstNonFinite(const double* a, std::size_t rows, std::size_t cols, const std::vector<double>* tags)
+{
+    for (std::size_t i = 0; i < rows*cols; ++i)
+    {
+        if (!std::isfinite(a[i]))
+        {
+            const std::size_t r = i/cols;
+            return fmt::format("row {} (particle tag {:.0f}), column {}: {}", r,
+                               tags && r < tags->size() ? (*tags)[r] : -1.0, i % cols, a[i]);
+        }
+    }
+    return {};
+}
+
+} // namespace
+
+
+int main(int argc, char *argv[])
+{
+    ensureOpenFOAMEnvironment();
+    argList::addNote
+    (
+        "Fluid participant of pfc: volume-averaged Navier-Stokes (model A) coupled to a DEM"
+    );
+    #include "setRootCase.H"
+    #include "createTime.H"
+    #include "createMesh.H"
+    #include "createControl.H"
+    #include "createFields.H"
+
+    std::unique_ptr<pfc::client::Participant> participant;
+    // OpenFOAM's fatal errors become exceptions, so the coupler is told why.
+    FatalError.throwExceptions();
+    FatalIOError.throwExceptions();
+    try
+    {
+        pfc::fluid::ParticleCoupling coupling(mesh, couplingProperties, rhoFluid.value(), nu.value());
+        const Foam::word couplingMode = couplingProperties.getOrDefault<Foam::word>("coupling", "explicit");
+        const Foam::word outsidePolicy = couplingProperties.getOrDefault<Foam::word>("outsideParticles", "warn");
+        if (couplingMode != "explicit" && couplingMode != "implicit")
+            throw pfc::UserError(fmt::format("{}: coupling '{}' is unknown; use explicit or implicit",
+                                             couplingProperties.objectPath().c_str(), couplingMode.c_str()));
+        if (outsidePolicy != "warn" && outsidePolicy != "ignore" && outsidePolicy != "stop")
+            throw pfc::UserError(fmt::format("{}: outsideParticles '{}' is unknown; use warn, ignore or stop",
+                                             couplingProperties.objectPath().c_str(), outsidePolicy.c_str()));
+        const bool implicitDrag = couplingMode == "implicit";
+        const Foam::wordList dropPatches =
+            couplingProperties.getOrDefault<Foam::wordList>("pressureDropPatches", Foam::wordList());
+
+        std::vector<std::string> offers{"particle_forces"};
+        if (implicitDrag) offers.push_back("particle_drag_implicit");
+        participant = std::make_unique<pfc::client::Participant>
+        (
+            "fluid", offers, std::vector<std::string>{"particle_state"}
+        );
+        const auto& welcome = participant->welcome();
+        const double dt = welcome.window/welcome.substeps;
+        if (std::abs(runTime.deltaTValue() - dt) > 1e-9*dt)
+            throw pfc::UserError(fmt::format(
+                "{}: deltaT {:.9g} s, but the case file gives this participant dt = {:.9g} s ({} steps per window "
+                "of {:.9g} s); set deltaT {:.9g}; in system/controlDict",
+                runTime.controlDict().name().c_str(), runTime.deltaTValue(), dt, welcome.substeps,
+                welcome.window, dt));
+        Info<< "pfcFluidFoam: drag law " << coupling.drag_law_name().c_str()
+            << ", void fraction model " << coupling.void_fraction_model_name().c_str()
+            << ", " << couplingMode << " drag, " << welcome.substeps << " fluid step(s) per window" << nl << endl;
+
+        pfc::fluid::CouplingMonitor monitor((runTime.globalPath()/"postProcessing"/"pfc"/"monitors.csv"));
+        std::vector<double> forces, implicitColumns;
+        pfc::client::Window w;
+        scalar pressureResidual = 0;
+
+        while (participant->next_window(w))
+        {
+            pfc::fluid::CouplingReport report;
+            // Particles of this window (none before the DEM's first answer).
+            if (participant->has("particle_state"))
+            {
+                const auto state = participant->read("particle_state");
+                const std::size_t n = state.header->rank == 2 ? state.header->shape[0] : 0;
+                if (state.header->rank != 2 || state.header->shape[1] != 8)
+                    throw pfc::UserError(fmt::format("particle_state of window {} has shape [{}, {}]; expected [N, 8] "
+                                                     "(see protocols/fields.md)", w.index, state.header->shape[0],
+                                                     state.header->shape[1]));
+                const std::string bad = firstNonFinite(state.f64(), n, 8, nullptr);
+                if (!bad.empty())
+                    throw pfc::UserError(fmt::format("participant 'fluid' received a non-finite value in field "
+                                                     "particle_state at sync point {}: {}", w.index, bad));
+                coupling.set_particles(state.f64(), n);
+            }
+
+            const auto t0 = std::chrono::steady_clock::now();
+            for (int s = 0; s < w.substeps; ++s)
+            {
+                ++runTime;
+                if (s == 0)
+                {
+                    coupling.update_void_fraction(voidfraction, report);
+                    voidfractionf = fvc::interpolate(voidfraction);
+                }
+                coupling.update_drag(U, voidfraction, Ksl, KslUp);
+
+                while (pimple.loop())
+                {
+                    #include "UEqn.H"
+                    while (pimple.correct())
+                    {
+                        #include "pEqn.H"
+                    }
+                }
+                runTime.write();
+                participant->heartbeat();
+            }
+            const double secondsFluid =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+            if (report.outside > 0)
+            {
+                const std::string text = fmt::format("{} of {} particles lie outside the fluid mesh at sync point {} "
+                                                     "(t = {:.6g} s); they get no fluid force",
+                                                     report.outside, report.particles, w.index, w.time);
+                if (outsidePolicy == "stop")
+                    throw pfc::UserError(text + " (outsideParticles stop in constant/couplingProperties)");
+                if (outsidePolicy == "warn") Warning<< text.c_str() << endl;
+            }
+
+            const auto& ps = coupling.particles();
+            coupling.compute_forces(U, p, Ksl, KslUp, forces, implicitDrag ? &implicitColumns : nullptr, report);
+            const std::string bad = firstNonFinite(forces.data(), ps.size(), 3, &ps.tag);
+            if (!bad.empty())
+                throw pfc::UserError(fmt::format("participant 'fluid' computed a non-finite value in field "
+                                                 "particle_forces at sync point {}: {}", w.index, bad));
+            participant->write("particle_forces", pfc::protocol::ElementType::f64, {ps.size(), 3}, forces.data());
+            if (implicitDrag)
+                participant->write("particle_drag_implicit", pfc::protocol::ElementType::f64, {ps.size(), 4},
+                                   implicitColumns.data());
+
+            double drop = 0;
+            if (dropPatches.size() == 2)
+                drop = rhoFluid.value()*(patchMean(p, dropPatches[0]) - patchMean(p, dropPatches[1]));
+            monitor.write(runTime.value(), w.index, report, drop, pressureResidual, secondsFluid);
+            participant->finish_window();
+        }
+        runTime.writeNow();
+        Info<< "End\n" << endl;
+        return 0;
+    }
+    catch (const Foam::error& e)
+    {
+        const std::string text = fmt::format("OpenFOAM stopped: {}", e.message().c_str());
+        std::fprintf(stderr, "pfcFluidFoam: %s\n", text.c_str());
+        if (participant) participant->fail(text);
+        return 1;
+    }
+    catch (const pfc::UserError& e)
+    {
+        std::fprintf(stderr, "pfcFluidFoam: %s\n", e.what());
+        if (participant) participant->fail(e.what());
+        return 1;
+    }
+}
