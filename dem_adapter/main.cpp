@@ -141,11 +141,13 @@ const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
 class DemAdapter {
  public:
   DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling,
-             const pfc::client::ConnectOptions& connect)
+             const pfc::client::ConnectOptions& connect, double chunk_seconds)
       : p_(participant), lmp_(lmp), script_(script), case_file_(connect.case_file), coupling_(coupling) {
-    const auto timeout = connect.timeout;
-    // A chunk of DEM steps takes at most this long between two heartbeats.
-    chunk_seconds_ = std::clamp(std::chrono::duration<double>(timeout).count() / 8, 0.05, 5.0);
+    // A chunk of DEM steps takes about this long between two heartbeats: well
+    // inside the coupler's silence timeout (heartbeat() sends at most every timeout/4).
+    chunk_seconds_ = chunk_seconds > 0
+                         ? chunk_seconds
+                         : std::clamp(std::chrono::duration<double>(connect.timeout).count() / 8, 0.05, 5.0);
   }
 
   // The DEM must advance exactly one coupling window per window.
@@ -355,6 +357,7 @@ int main(int argc, char** argv) {
       "data by tag (docs/dem-adapter.md)"};
   std::string script, coupling_name = "explicit", log_file = "log.liggghts", screen = "screen.liggghts";
   bool check_only = false;
+  double chunk_seconds = 0;
   app.add_option("--script", script, "LIGGGHTS input script (relative to the working directory)")->required();
   app.add_option("--coupling", coupling_name,
                  "explicit: the fluid sends particle_forces, applied by fix couple/cfd/force; implicit: it also sends "
@@ -364,6 +367,9 @@ int main(int argc, char** argv) {
   app.add_option("--screen", screen,
                  "file for LIGGGHTS' screen output (default screen.liggghts in the working directory); /dev/null; or "
                  "- for this program's output, which pfc run writes to the participant's log");
+  app.add_option("--chunk-seconds", chunk_seconds,
+                 "wall time of one LIGGGHTS run between two heartbeats (default: the case's transport.timeout / 8, "
+                 "at most 5 s); a window's DEM steps run in as many chunks as needed");
   app.add_flag("--check", check_only,
                "only check the script and run it up to the first coupling window, without connecting to a coupler");
   CLI11_PARSE(app, argc, argv);
@@ -403,7 +409,7 @@ int main(int argc, char** argv) {
     // 3. Connect, check the timestep against the window, couple.
     report.activity = "while connecting";
     report.participant = std::make_unique<Participant>(kRole, report.offers, report.needs, *report.connect);
-    DemAdapter adapter(*report.participant, lmp, script, coupling, *report.connect);
+    DemAdapter adapter(*report.participant, lmp, script, coupling, *report.connect, chunk_seconds);
     adapter.check_timestep();
     adapter.run();
     report.liggghts_running = false;

@@ -39,3 +39,14 @@ else()
   message(STATUS "pfc: clang++ not found: the libFuzzer target is not built (Debian: clang-14 libclang-rt-14-dev)")
 endif()
 target_link_libraries(pfc_unit_tests PRIVATE pfc_particle_fluid)
+
+# Tests with the real solvers (OpenFOAM and LIGGGHTS), when both are found.
+file(GLOB PFC_SOLVER_TESTS CONFIGURE_DEPENDS solvers/test_*.cpp)
+if(PFC_SOLVER_TESTS AND TARGET pfcFluidFoam AND TARGET pfc-liggghts)
+  add_executable(pfc_solver_tests ${PFC_SOLVER_TESTS})
+  target_link_libraries(pfc_solver_tests PRIVATE pfc_coupler pfc_client pfc_particle_fluid GTest::gtest_main)
+  target_compile_definitions(pfc_solver_tests PRIVATE
+    PFC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PFC_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(pfc_solver_tests pfc pfcFluidFoam pfc-liggghts)
+  gtest_discover_tests(pfc_solver_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS solvers TIMEOUT 1200)
+endif()

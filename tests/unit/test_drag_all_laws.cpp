@@ -35,7 +35,8 @@ TEST(DragLawAllLaws, FinitePositiveKslForReFrom0p1To1000AndBeyond) {
         for (double log_re = -3; log_re <= 5; log_re += 0.05) {
           const double re = std::pow(10.0, log_re);
           const double k = law->ksl({eps, f.d_p, f.rho_f, f.mu_f, slip_for(f, re)});
-          EXPECT_TRUE(std::isfinite(k) && k > 0) << name << " " << f.what << " eps " << eps << " Re " << re << ": " << k;
+          EXPECT_TRUE(std::isfinite(k) && k > 0)
+              << name << " " << f.what << " eps " << eps << " Re " << re << ": " << k;
         }
       }
   }

@@ -51,8 +51,8 @@ double koch_hill_f(double phi, double re) {
                 w * dense
           : dense;
   const double f1 = phi <= 0.1 ? std::sqrt(2.0 / phi) / 40.0 : 0.11 + 0.00051 * std::exp(11.6 * phi);
-  // The discriminant is positive for 0.01 < phi < 1 (checked in the tests);
-  // clamped at 0 so that a round-off can never give NaN.
+  // The discriminant is positive for 0.01 < phi < 0.99 (smallest 0.0138, near
+  // phi = 0.011; checked numerically); clamped at 0 so that round-off can never give NaN.
   const double discriminant = std::fmax(f3 * f3 - 4.0 * f1 * (f0 - f2), 0.0);
   const double re_t2 = (f3 + std::sqrt(discriminant)) / (2.0 * f1);
   return re <= re_t2 ? f0 + f1 * re * re : f2 + f3 * re;

@@ -1,0 +1,158 @@
+// Single particle settling with the real solvers: pfcFluidFoam (OpenFOAM) and
+// pfc-liggghts (LIGGGHTS) through `pfc run`. The terminal velocity must match
+// the value of the drag law in use within 1% (validation.md): the analytic
+// Stokes value, the published numbers of validation.md, and for a sweep of
+// particle Reynolds numbers 0.1..1000 across the drag laws, the root of the
+// law's force balance.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "pfc/models/drag_law.hpp"
+#include "pfc/models/particle_fluid.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// Replaces the first match of `pattern` in file `p` by `replacement`; fails the test if absent.
+void edit(const fs::path& p, const std::string& pattern, const std::string& replacement) {
+  std::string text = read_file(p);
+  const std::regex re(pattern);
+  ASSERT_TRUE(std::regex_search(text, re)) << pattern << " not in " << p;
+  text = std::regex_replace(text, re, replacement, std::regex_constants::format_first_only);
+  std::ofstream(p) << text;
+}
+
+struct Settling {
+  std::string law = "stokes";
+  double d = 1e-4, rho_p = 3000, rho_f = 10, mu = 1e-4;
+  double end = 0.2;
+};
+
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+  double v_end = 0, v_before = 0;  // settling speed at the end and 0.05 s earlier [m/s]
+  double newton_error = 0;         // largest Newton's-third-law error of the run
+};
+
+std::string number(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+Outcome run_settling(const std::string& name, const Settling& s) {
+  const fs::path dir = fs::temp_directory_path() / ("pfc-settling-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::copy(fs::path(PFC_SOURCE_DIR) / "cases" / "settling_sphere", dir, fs::copy_options::recursive);
+  fs::remove_all(dir / "run");
+  edit(dir / "fluid/constant/couplingProperties", R"(dragLaw\s+\w+;)", "dragLaw " + s.law + ";");
+  edit(dir / "fluid/constant/transportProperties", R"(nu\s+[-+.eE0-9]+;)", "nu " + number(s.mu / s.rho_f) + ";");
+  edit(dir / "fluid/constant/transportProperties", R"(rho\s+[-+.eE0-9]+;)", "rho " + number(s.rho_f) + ";");
+  edit(dir / "dem/in.liggghts", R"(set\s+atom 1 diameter \S+ density \S+)",
+       "set atom 1 diameter " + number(s.d) + " density " + number(s.rho_p));
+  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.005 0.045 0.005");
+  edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: " + number(s.end));
+
+  Outcome o;
+  const std::string cmd = std::string(PFC_BIN_DIR) + "/pfc run --no-progress " + (dir / "case.yaml").string() + " > " +
+                          (dir / "pfc.out").string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.output = read_file(dir / "pfc.out");
+  // LIGGGHTS prints t, y, vy every window (fix print in the case's script).
+  std::ifstream in(dir / "dem" / "particle_velocity.txt");
+  std::vector<std::pair<double, double>> tv;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ss(line);
+    double t, y, vy;
+    if (ss >> t >> y >> vy) tv.emplace_back(t, -vy);
+  }
+  if (!tv.empty()) {
+    o.v_end = tv.back().second;
+    for (const auto& [t, v] : tv)
+      if (t <= tv.back().first - 0.05 + 1e-9) o.v_before = v;
+  }
+  std::ifstream mon(dir / "fluid/postProcessing/pfc/monitors.csv");
+  std::string header;
+  std::getline(mon, header);
+  for (std::string line; std::getline(mon, line);) {
+    std::vector<std::string> cols;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+    if (cols.size() > 15) o.newton_error = std::max(o.newton_error, std::stod(cols[15]));
+  }
+  return o;
+}
+
+}  // namespace
+
+// validation.md: d 100 um, rho_p 3000, rho_f 10, mu 1e-4: Stokes 0.1630 m/s (analytic
+// (rho_p - rho_f) g d^2 / (18 mu)), Schiller-Naumann 0.1373, Di Felice 0.1286.
+TEST(SettlingSphere, StokesTerminalVelocityWithinOnePercentOfAnalytic) {
+  const Settling s;
+  const double analytic = (s.rho_p - s.rho_f) * 9.81 * s.d * s.d / (18 * s.mu);
+  const auto o = run_settling("stokes", s);
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NEAR(o.v_end, analytic, 0.01 * analytic) << "analytic " << analytic;
+  EXPECT_NEAR(o.v_end, o.v_before, 0.003 * analytic) << "not yet terminal";
+  EXPECT_LE(o.newton_error, 1e-10) << "sum of forces sent to the DEM vs momentum given to the fluid";
+  std::printf("[settling] stokes: v = %.6f m/s, analytic %.6f, error %+.3f%%\n", o.v_end, analytic,
+              100 * (o.v_end / analytic - 1));
+}
+
+TEST(SettlingSphere, SchillerNaumannAndDiFeliceMatchTheValidationNumbers) {
+  for (const auto& [law, reference] : std::vector<std::pair<std::string, double>>{{"schiller_naumann", 0.1373},
+                                                                                  {"di_felice", 0.1286}}) {
+    Settling s;
+    s.law = law;
+    const auto o = run_settling(law, s);
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    EXPECT_NEAR(o.v_end, reference, 0.01 * reference) << law;
+    std::printf("[settling] %s: v = %.6f m/s, reference %.4f, error %+.3f%%\n", law.c_str(), o.v_end, reference,
+                100 * (o.v_end / reference - 1));
+  }
+}
+
+// Re from 0.1 to 1000: the fluid viscosity sets Re at a settling speed of about
+// 0.15 m/s, the particle density the force balance of the law (at eps = 1).
+TEST(SettlingSphere, ReynoldsSweepAcrossDragLaws) {
+  const double g = 9.81, rho_f = 10, d = 1e-4, v_target = 0.15;
+  for (const std::string law : {"schiller_naumann", "di_felice", "beetstra", "koch_hill", "ergun_wen_yu"}) {
+    const auto drag = pfc::models::make_drag_law(law);
+    for (const double re : {0.1, 1.0, 10.0, 100.0, 1000.0}) {
+      Settling s;
+      s.law = law;
+      s.d = d;
+      s.rho_f = rho_f;
+      s.mu = rho_f * v_target * d / re;
+      // Density for which the law's drag at v_target balances the net weight.
+      pfc::models::DragInput in{1.0, d, rho_f, s.mu, v_target};
+      const double vp = pfc::models::particle_volume(d);
+      s.rho_p = rho_f + drag->ksl(in) * v_target / (vp * g);
+      s.end = 0.25;
+      const auto ref = pfc::models::terminal_velocity(*drag, {d, s.rho_p, rho_f, s.mu, g});
+      const auto o = run_settling(law + "-re" + number(re), s);
+      ASSERT_EQ(o.exit_code, 0) << o.output;
+      EXPECT_NEAR(o.v_end, ref.velocity, 0.01 * ref.velocity) << law << " at Re " << ref.reynolds;
+      EXPECT_NEAR(o.v_end, o.v_before, 0.003 * ref.velocity) << law << " at Re " << ref.reynolds << ": not terminal";
+      std::printf("[settling] %-16s Re %7.3g: rho_p %9.4g, v = %.6f m/s, law %.6f, error %+.3f%%\n", law.c_str(),
+                  ref.reynolds, s.rho_p, o.v_end, ref.velocity, 100 * (o.v_end / ref.velocity - 1));
+    }
+  }
+}
