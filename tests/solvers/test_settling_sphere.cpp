@@ -40,6 +40,10 @@ struct Settling {
   std::string law = "stokes";
   double d = 1e-4, rho_p = 3000, rho_f = 10, mu = 1e-4;
   double end = 0.2;
+  // Box 0.04 x 0.1 x 0.04 m with 1 cm cells instead of the case's 2.5 mm: the
+  // fluid a particle drags along in its cell grows with d / cell size and biases
+  // the slip velocity (2.9% at Re 0.1 with d/h = 0.04); d/h = 0.005 keeps it small.
+  bool wide = false;
 };
 
 struct Outcome {
@@ -65,7 +69,19 @@ Outcome run_settling(const std::string& name, const Settling& s) {
   edit(dir / "fluid/constant/transportProperties", R"(rho\s+[-+.eE0-9]+;)", "rho " + number(s.rho_f) + ";");
   edit(dir / "dem/in.liggghts", R"(set\s+atom 1 diameter \S+ density \S+)",
        "set atom 1 diameter " + number(s.d) + " density " + number(s.rho_p));
-  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.005 0.045 0.005");
+  if (s.wide) {
+    std::string mesh = read_file(dir / "fluid/system/blockMeshDict");
+    mesh = std::regex_replace(mesh, std::regex(R"(0\.05)"), "0.1");
+    mesh = std::regex_replace(mesh, std::regex(R"(0\.01)"), "0.04");
+    mesh = std::regex_replace(mesh, std::regex(R"(\(4 20 4\))"), "(4 10 4)");
+    std::ofstream(dir / "fluid/system/blockMeshDict") << mesh;
+    edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.04 0 0.1 0 0.04");
+    // Neighbour bins scale with the skin: keep their number small in the larger box.
+    edit(dir / "dem/in.liggghts", R"(neighbor\s+0.0001 bin)", "neighbor 0.002 bin");
+    edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.02 0.09 0.02");
+  } else {
+    edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.005 0.045 0.005");
+  }
   edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: " + number(s.end));
 
   Outcome o;
@@ -132,7 +148,7 @@ TEST(SettlingSphere, SchillerNaumannAndDiFeliceMatchTheValidationNumbers) {
 // Re from 0.1 to 1000: the fluid viscosity sets Re at a settling speed of about
 // 0.15 m/s, the particle density the force balance of the law (at eps = 1).
 TEST(SettlingSphere, ReynoldsSweepAcrossDragLaws) {
-  const double g = 9.81, rho_f = 10, d = 1e-4, v_target = 0.15;
+  const double g = 9.81, rho_f = 10, d = 5e-5, v_target = 0.15;
   for (const std::string law : {"schiller_naumann", "di_felice", "beetstra", "koch_hill", "ergun_wen_yu"}) {
     const auto drag = pfc::models::make_drag_law(law);
     for (const double re : {0.1, 1.0, 10.0, 100.0, 1000.0}) {
@@ -146,6 +162,7 @@ TEST(SettlingSphere, ReynoldsSweepAcrossDragLaws) {
       const double vp = pfc::models::particle_volume(d);
       s.rho_p = rho_f + drag->ksl(in) * v_target / (vp * g);
       s.end = 0.25;
+      s.wide = true;
       const auto ref = pfc::models::terminal_velocity(*drag, {d, s.rho_p, rho_f, s.mu, g});
       const auto o = run_settling(law + "-re" + number(re), s);
       ASSERT_EQ(o.exit_code, 0) << o.output;
