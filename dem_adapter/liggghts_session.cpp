@@ -61,7 +61,6 @@ Liggghts::Liggghts(const LiggghtsOptions& options) : options_(options) {
   // Initialises every fix (the coupling fixes register their exchanged
   // properties in init()) without advancing; later runs skip the setup.
   lmp->input->one("run 0 post no");
-  first_run_ = false;
 }
 
 Liggghts::~Liggghts() { delete as_lammps(lmp_); }
@@ -73,8 +72,9 @@ long long Liggghts::natoms() const { return static_cast<long long>(as_lammps(lmp
 int Liggghts::max_tag() const { return liggghts_get_maxtag(lmp_); }
 
 void Liggghts::run(long long steps) {
-  const std::string command = fmt::format("run {} pre {} post no", steps, first_run_ ? "yes" : "no");
-  first_run_ = false;
+  // The setup was done by `run 0` after the script: no neighbour list rebuild or
+  // force recomputation here, and no statistics at the end.
+  const std::string command = fmt::format("run {} pre no post no", steps);
   as_lammps(lmp_)->input->one(command.c_str());
 }
 

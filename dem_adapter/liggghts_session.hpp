@@ -57,7 +57,9 @@ class Liggghts {
   long long natoms() const;   // atom->natoms (not current right after atoms were lost)
   int max_tag() const;        // largest particle tag in use (0 without particles)
 
-  // `run steps pre no post no` (pre yes the first time).
+  // `run steps pre no post no`. The first half step of a run uses the forces of
+  // the last step before it (pre no keeps them): the fluid force applied between
+  // two runs acts from the second half step on.
   void run(long long steps);
 
   // data_liggghts_to_of: fills `out` (resized to max_tag()) with `name` of every
@@ -71,7 +73,6 @@ class Liggghts {
  private:
   LiggghtsOptions options_;
   void* lmp_ = nullptr;  // LAMMPS_NS::LAMMPS*
-  bool first_run_ = true;
 };
 
 // What LIGGGHTS wrote about its last error: the last "ERROR" line of its screen

@@ -49,9 +49,11 @@ struct ExitReport {
   std::vector<std::string> offers, needs;
   std::string log_file, screen_file;
   std::string activity;  // what LIGGGHTS is doing, for the message
-  bool liggghts_running = false;
   bool coupler_stopped = false;  // the coupler ended the run: nothing to report back
 };
+// LIGGGHTS is at work: an exit now is its error stop. A plain global, readable
+// from the MPI hooks at any time, even while statics are destroyed.
+bool g_liggghts_running = false;
 ExitReport& exit_report() {
   static ExitReport r;
   return r;
@@ -63,42 +65,8 @@ bool mpi_finalized() {
   return done != 0;
 }
 
-// Prints the message and stops the run through the coupler: with the open
-// connection, or, before connecting, by connecting just to report it (so that
-// `pfc run` shows the message itself, not only an exit code).
-void report_failure(const std::string& message) {
-  std::fprintf(stderr, "pfc-liggghts: %s\n", message.c_str());
-  std::fflush(stderr);
-  ExitReport& r = exit_report();
-  try {
-    if (!r.participant && r.connect && r.connect->transport != "mpi")
-      r.participant = std::make_unique<Participant>(kRole, r.offers, r.needs, *r.connect);
-    if (r.participant && !r.coupler_stopped && !(r.connect && r.connect->transport == "mpi" && mpi_finalized())) r.participant->fail(message);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "pfc-liggghts: could not report this to the coupler: %s\n", e.what());
-  }
-  // Closing the connection lets the last message leave before the process ends.
-  if (!(r.connect && r.connect->transport == "mpi" && mpi_finalized())) r.participant.reset();
-  else r.participant.release();  // MPI is gone: nothing can be closed cleanly any more
-}
-
-// LIGGGHTS ended the process (exit() or MPI_Abort) while at work: that is its
-// error stop. Reports what it wrote about the error.
-void report_liggghts_stop() {
-  ExitReport& r = exit_report();
-  if (!r.liggghts_running) return;
-  r.liggghts_running = false;
-  const std::string error = pfc::dem::error_report(r.screen_file, r.log_file);
-  std::error_code ec;
-  std::string files = fs::absolute(r.log_file, ec).string();
-  if (r.screen_file != "-" && r.screen_file != "/dev/null") files += " and " + fs::absolute(r.screen_file, ec).string();
-  report_failure(fmt::format("LIGGGHTS stopped with an error {}: {}; see its output in {}", r.activity,
-                             error.empty() ? std::string("(it wrote no ERROR line)") : error, files));
-}
-
-void on_exit() { report_liggghts_stop(); }
-
-// MPI for LIGGGHTS (and the mpi transport): initialised here unless already, finalised at the end.
+// MPI for LIGGGHTS (and the mpi transport): initialised here unless already,
+// finalised at the end.
 struct MpiSession {
   void init() {
     int initialised = 0;
@@ -109,10 +77,55 @@ struct MpiSession {
     owns = true;
   }
   ~MpiSession() {
-    if (owns && !mpi_finalized()) MPI_Finalize();
+    if (owns && !mpi_finalized()) PMPI_Finalize();  // not through the hook below
   }
   bool owns = false;
 };
+MpiSession& mpi_session() {
+  static MpiSession s;
+  return s;
+}
+
+// Prints the message and stops the run through the coupler: with the open
+// connection, or, before connecting, by connecting just to report it (so that
+// `pfc run` shows the message itself, not only an exit code; with the mpi
+// transport the coupler would otherwise wait forever for this process).
+void report_failure(const std::string& message) {
+  std::fprintf(stderr, "pfc-liggghts: %s\n", message.c_str());
+  std::fflush(stderr);
+  ExitReport& r = exit_report();
+  const bool mpi_transport = r.connect && r.connect->transport == "mpi";
+  if (mpi_transport && mpi_finalized()) {
+    r.participant.release();  // MPI is gone: nothing can be sent or closed cleanly any more
+    return;
+  }
+  try {
+    if (!r.participant && r.connect) {
+      if (mpi_transport) mpi_session().init();
+      r.participant = std::make_unique<Participant>(kRole, r.offers, r.needs, *r.connect);
+    }
+    if (r.participant && !r.coupler_stopped) r.participant->fail(message);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pfc-liggghts: could not report this to the coupler: %s\n", e.what());
+  }
+  r.participant.reset();  // closing the connection lets the last message leave before the process ends
+}
+
+// LIGGGHTS ends the process while at work: that is its error stop. Reports what
+// it wrote about the error.
+void report_liggghts_stop() {
+  if (!g_liggghts_running) return;
+  g_liggghts_running = false;
+  ExitReport& r = exit_report();
+  const std::string error = pfc::dem::error_report(r.screen_file, r.log_file);
+  std::error_code ec;
+  std::string files = fs::absolute(r.log_file, ec).string();
+  if (r.screen_file != "-" && r.screen_file != "/dev/null") files += " and " + fs::absolute(r.screen_file, ec).string();
+  report_failure(fmt::format("LIGGGHTS stopped with an error {}: {}; see its output in {}", r.activity,
+                             error.empty() ? std::string("(it wrote no ERROR line)") : error, files));
+}
+
+void on_exit() { report_liggghts_stop(); }
 
 // The DEM substeps per window from the case file, for the lines the script check
 // suggests; 0 when unknown.
@@ -344,8 +357,14 @@ class DemAdapter {
 
 }  // namespace
 
-// LIGGGHTS' Error::one() ends the process with MPI_Abort, which runs no exit
-// handlers: this definition (MPI's profiling interface) reports the error first.
+// LIGGGHTS stops on an error with MPI_Finalize + exit(1) (Error::all) or with
+// MPI_Abort (Error::one, which runs no exit handlers). These definitions (MPI's
+// profiling interface) report the error first, while MPI still works.
+extern "C" int MPI_Finalize() {
+  report_liggghts_stop();
+  return PMPI_Finalize();
+}
+
 extern "C" int MPI_Abort(MPI_Comm comm, int errorcode) {
   report_liggghts_stop();
   return PMPI_Abort(comm, errorcode);
@@ -375,7 +394,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const Coupling coupling = coupling_name == "implicit" ? Coupling::implicit_drag : Coupling::explicit_forces;
 
-  MpiSession mpi;  // outlives everything that uses MPI, including the failure report
+  // Created before the exit handler is registered, so destroyed after it ran.
+  MpiSession& mpi = mpi_session();
   ExitReport& report = exit_report();
   std::atexit(on_exit);
   report.offers = {kState};
@@ -397,12 +417,12 @@ int main(int argc, char** argv) {
     //    transport.connect_timeout, not the silence timeout of a window).
     mpi.init();
     report.activity = "while running the script " + script;
-    report.liggghts_running = true;
+    g_liggghts_running = true;
     Liggghts lmp({script, log_file, screen});
     if (check_only) {
       std::printf("pfc-liggghts: %s is ready for coupling (%s): DEM timestep %.9g s, %lld particles (max tag %d)\n",
                   script.c_str(), coupling_name.c_str(), lmp.timestep(), lmp.natoms(), lmp.max_tag());
-      report.liggghts_running = false;
+      g_liggghts_running = false;
       return 0;
     }
 
@@ -412,12 +432,16 @@ int main(int argc, char** argv) {
     DemAdapter adapter(*report.participant, lmp, script, coupling, *report.connect, chunk_seconds);
     adapter.check_timestep();
     adapter.run();
-    report.liggghts_running = false;
+    g_liggghts_running = false;
     report.participant.reset();
     return 0;
   } catch (const UserError& e) {
-    report.liggghts_running = false;
+    g_liggghts_running = false;
     report_failure(e.what());
     return 2;
+  } catch (const std::exception& e) {
+    g_liggghts_running = false;
+    report_failure(fmt::format("internal error (a bug of pfc-liggghts; please report it): {}", e.what()));
+    return 3;
   }
 }

@@ -29,9 +29,21 @@ namespace {
 const std::string kBin = PFC_BIN_DIR;
 const fs::path kCase = fs::path(PFC_SOURCE_DIR) / "cases" / "dem_stokes_settling";
 
+// Folders written by the current test; removed when it passes.
+std::vector<fs::path>& test_folders() {
+  static std::vector<fs::path> folders;
+  return folders;
+}
+
+fs::path fresh_folder(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("pfc-dem-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  test_folders().push_back(dir);
+  return dir;
+}
+
 bool adapter_built() { return fs::exists(kBin + "/pfc-liggghts") && fs::exists(kBin + "/pfc-stokes-fluid"); }
-#define SKIP_WITHOUT_ADAPTER() \
-  if (!adapter_built()) GTEST_SKIP() << "pfc-liggghts is not built (LIGGGHTS not found)"
 
 // The settling sphere of cases/dem_stokes_settling (README.md there).
 constexpr double kRhoP = 3000, kRhoF = 10, kMu = 1e-4, kG = 9.81, kD = 100e-6;
@@ -57,19 +69,20 @@ std::string implicit_script() {
 }
 
 struct CaseSpec {
+  CaseSpec(std::string name_, std::string script_, std::string coupling_ = "explicit")
+      : name(std::move(name_)), script(std::move(script_)), coupling(std::move(coupling_)) {}
   std::string name;
   std::string script;              // text of in.liggghts
-  std::string coupling = "explicit";
+  std::string coupling;
   double window = 1e-3, end = 0.15, dem_dt = 1e-5;
   double timeout = 20;
   std::string fluid_args;          // extra arguments of pfc-stokes-fluid, YAML flow items
   bool fluid_first = false;
+  std::string transport = "zmq";
 };
 
 fs::path write_case(const CaseSpec& c) {
-  const fs::path dir = fs::temp_directory_path() / ("pfc-dem-" + c.name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_folder(c.name);
   std::ofstream(dir / "in.liggghts") << c.script;
   const bool implicit = c.coupling == "implicit";
   const std::string fluid_fields = implicit ? "[particle_forces, particle_drag_implicit]" : "[particle_forces]";
@@ -77,7 +90,7 @@ fs::path write_case(const CaseSpec& c) {
   std::snprintf(numbers, sizeof numbers, "  window: %.17g\n  end: %.17g\n", c.window, c.end);
   std::ofstream out(dir / "case.yaml");
   out << "pfc_case: 1\nname: dem-" << c.name << "\ntime:\n" << numbers
-      << "transport:\n  type: zmq\n  timeout: " << c.timeout << "\n  connect_timeout: 60\n"
+      << "transport:\n  type: " << c.transport << "\n  timeout: " << c.timeout << "\n  connect_timeout: 60\n"
       << "scheme:\n  order: " << (c.fluid_first ? "[fluid, dem]" : "[dem, fluid]") << "\n"
       << "trace:\n  enabled: true\n"
       << "participants:\n"
@@ -108,7 +121,8 @@ RunResult run_command(const std::string& command, const fs::path& output_file) {
 }
 
 RunResult run_pfc(const fs::path& dir) {
-  return run_command(kBin + "/pfc run --no-progress " + (dir / "case.yaml").string(), dir / "pfc.out");
+  // `timeout`: a hanging run fails the test instead of blocking the suite.
+  return run_command("timeout 300 " + kBin + "/pfc run --no-progress " + (dir / "case.yaml").string(), dir / "pfc.out");
 }
 
 std::string log_of(const fs::path& dir, const std::string& participant) {
@@ -156,9 +170,7 @@ double settled_velocity(const CaseSpec& spec, double& seconds) {
 
 // The pfc-liggghts command for a script written into a fresh folder; no coupler.
 RunResult run_adapter_alone(const std::string& name, const std::string& script, const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("pfc-dem-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_folder(name);
   std::ofstream(dir / "in.liggghts") << script;
   return run_command("cd " + dir.string() + " && env -u PFC_PARTICIPANT " + kBin +
                          "/pfc-liggghts --script in.liggghts " + args,
@@ -176,14 +188,32 @@ std::vector<int> counts_in_fluid_log(const std::string& log) {
   return n;
 }
 
+// Keeps the folders of a failed test for inspection, removes those of a passed one.
+class DemAdapterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!adapter_built()) GTEST_SKIP() << "pfc-liggghts is not built (LIGGGHTS not found)";
+  }
+  void TearDown() override {
+    for (const auto& dir : test_folders()) {
+      std::error_code ec;
+      if (!HasFailure()) fs::remove_all(dir, ec);
+      else std::printf("[ kept     ] %s\n", dir.c_str());
+    }
+    test_folders().clear();
+  }
+};
+
 }  // namespace
+
+class DemAdapterScript : public DemAdapterTest {};
+class DemAdapterRun : public DemAdapterTest {};
 
 // ---------------------------------------------------------------------------
 // The script is checked before LIGGGHTS starts: each missing piece is named with
 // the script and the exact line to add.
 
-TEST(DemAdapterScript, CaseScriptPassesTheChecks) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, CaseScriptPassesTheChecks) {
   const auto r = run_adapter_alone("check-ok", case_script(), "--check");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("in.liggghts is ready for coupling (explicit): DEM timestep 1e-05 s, 1 particles"),
@@ -191,8 +221,7 @@ TEST(DemAdapterScript, CaseScriptPassesTheChecks) {
       << r.output;
 }
 
-TEST(DemAdapterScript, MissingAtomModifyMapArrayIsNamedWithTheLineToAdd) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, MissingAtomModifyMapArrayIsNamedWithTheLineToAdd) {
   const std::string script =
       replaced(case_script(), "atom_modify     map array            # required by pfc-liggghts: data are exchanged by "
                               "particle tag\n",
@@ -208,8 +237,7 @@ TEST(DemAdapterScript, MissingAtomModifyMapArrayIsNamedWithTheLineToAdd) {
   EXPECT_EQ(r.output.find("LIGGGHTS ("), std::string::npos) << "LIGGGHTS must not have started:\n" << r.output;
 }
 
-TEST(DemAdapterScript, AtomMapHashIsToBeChangedToArray) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, AtomMapHashIsToBeChangedToArray) {
   const auto r = run_adapter_alone("map-hash", replaced(case_script(), "map array ", "map hash  "), "");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("in.liggghts:6: `atom_modify map hash` selects another atom map: change it to "
@@ -218,8 +246,7 @@ TEST(DemAdapterScript, AtomMapHashIsToBeChangedToArray) {
       << r.output;
 }
 
-TEST(DemAdapterScript, MissingCoupleCfdFixIsNamedWithTheLineToAdd) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, MissingCoupleCfdFixIsNamedWithTheLineToAdd) {
   const auto r =
       run_adapter_alone("no-couple", replaced(case_script(), "fix             cfd all couple/cfd couple_every 100 mpi\n", ""),
                         "");
@@ -230,8 +257,7 @@ TEST(DemAdapterScript, MissingCoupleCfdFixIsNamedWithTheLineToAdd) {
       << r.output;
 }
 
-TEST(DemAdapterScript, CoupleCfdThroughFilesIsToBeChangedToMpi) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, CoupleCfdThroughFilesIsToBeChangedToMpi) {
   const auto r = run_adapter_alone(
       "couple-file", replaced(case_script(), "couple_every 100 mpi", "couple_every 100 file 1 ../"), "");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -241,8 +267,7 @@ TEST(DemAdapterScript, CoupleCfdThroughFilesIsToBeChangedToMpi) {
       << r.output;
 }
 
-TEST(DemAdapterScript, MissingExplicitForceFixIsNamedWithTheLineToAdd) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, MissingExplicitForceFixIsNamedWithTheLineToAdd) {
   const auto r = run_adapter_alone(
       "no-force", replaced(case_script(), "fix             cfd_force all couple/cfd/force\n", ""), "--coupling explicit");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -253,8 +278,7 @@ TEST(DemAdapterScript, MissingExplicitForceFixIsNamedWithTheLineToAdd) {
       << r.output;
 }
 
-TEST(DemAdapterScript, MissingImplicitForceFixIsNamedWithTheLineToAdd) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, MissingImplicitForceFixIsNamedWithTheLineToAdd) {
   const auto r = run_adapter_alone(
       "no-implicit", replaced(case_script(), "fix             cfd_force all couple/cfd/force\n", ""),
       "--coupling implicit");
@@ -265,8 +289,7 @@ TEST(DemAdapterScript, MissingImplicitForceFixIsNamedWithTheLineToAdd) {
       << r.output;
 }
 
-TEST(DemAdapterScript, ForceFixOfTheOtherCouplingModeIsNamed) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, ForceFixOfTheOtherCouplingModeIsNamed) {
   auto r = run_adapter_alone("explicit-fix-implicit-run", case_script(), "--coupling implicit");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("in.liggghts:37: `fix cfd_force all couple/cfd/force` applies explicit forces only, but the "
@@ -282,8 +305,7 @@ TEST(DemAdapterScript, ForceFixOfTheOtherCouplingModeIsNamed) {
       << r.output;
 }
 
-TEST(DemAdapterScript, EveryProblemIsListedAtOnce) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, EveryProblemIsListedAtOnce) {
   std::string script = case_script();
   script = replaced(script, "atom_modify     map array", "#");
   script = replaced(script, "fix             cfd all couple/cfd couple_every 100 mpi\n", "");
@@ -294,8 +316,7 @@ TEST(DemAdapterScript, EveryProblemIsListedAtOnce) {
 }
 
 // Through `pfc run`, the message reaches the coupler's own output.
-TEST(DemAdapterScript, ProblemIsReportedByTheCouplerNamingTheParticipant) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterScript, ProblemIsReportedByTheCouplerNamingTheParticipant) {
   CaseSpec spec{"script-via-pfc", replaced(case_script(), "atom_modify     map array", "#")};
   spec.end = 0.01;
   const auto dir = write_case(spec);
@@ -311,8 +332,7 @@ TEST(DemAdapterScript, ProblemIsReportedByTheCouplerNamingTheParticipant) {
 // ---------------------------------------------------------------------------
 // Checks made with LIGGGHTS running, before the first window.
 
-TEST(DemAdapterRun, TimestepThatDoesNotFillTheWindowIsRefusedBeforeTheFirstWindow) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, TimestepThatDoesNotFillTheWindowIsRefusedBeforeTheFirstWindow) {
   CaseSpec spec{"dt", replaced(case_script(), "timestep        1.0e-5", "timestep        2.0e-5")};
   spec.end = 0.01;
   const auto dir = write_case(spec);
@@ -329,8 +349,7 @@ TEST(DemAdapterRun, TimestepThatDoesNotFillTheWindowIsRefusedBeforeTheFirstWindo
   EXPECT_EQ(states_in_trace(dir).size(), 0u) << "no window may have run";
 }
 
-TEST(DemAdapterRun, LiggghtsErrorInTheScriptIsReportedWithItsMessage) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, LiggghtsErrorInTheScriptIsReportedWithItsMessage) {
   // Error::all (exit) ...
   CaseSpec spec{"liggghts-error", replaced(case_script(), "gravity 9.81 vector", "gravity 9.81 vectr")};
   spec.end = 0.01;
@@ -354,8 +373,7 @@ TEST(DemAdapterRun, LiggghtsErrorInTheScriptIsReportedWithItsMessage) {
 // A 100 um sphere (rho_p 3000) settling from rest in a fluid of rho 10, mu 1e-4
 // reaches v_t = (rho_p - rho_f) g d^2 / (18 mu) after ~9 relaxation times.
 
-TEST(DemAdapterRun, SettlingSphereReachesStokesVelocityExplicit1msWindows) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, SettlingSphereReachesStokesVelocityExplicit1msWindows) {
   CaseSpec spec{"explicit", case_script()};
   spec.window = 1e-3;  // 100 DEM steps of 1e-5 s
   spec.end = 0.15;
@@ -367,8 +385,7 @@ TEST(DemAdapterRun, SettlingSphereReachesStokesVelocityExplicit1msWindows) {
   EXPECT_NEAR(-vz, vt, 1e-3 * vt);
 }
 
-TEST(DemAdapterRun, SettlingSphereReachesStokesVelocityImplicit4msWindows) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, SettlingSphereReachesStokesVelocityImplicit4msWindows) {
   CaseSpec spec{"implicit", implicit_script(), "implicit"};
   spec.window = 4e-3;  // 400 DEM steps of 1e-5 s: a quarter of the relaxation time
   spec.end = 0.152;    // 38 windows
@@ -380,13 +397,34 @@ TEST(DemAdapterRun, SettlingSphereReachesStokesVelocityImplicit4msWindows) {
   EXPECT_NEAR(-vz, vt, 1e-3 * vt);
 }
 
-TEST(DemAdapterRun, FluidFirstInTheWindowGivesTheSameTerminalVelocity) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, FluidFirstInTheWindowGivesTheSameTerminalVelocity) {
   CaseSpec spec{"fluid-first", case_script()};
   spec.fluid_first = true;  // window 0: no state yet, the fluid sends [0, 3]
   double seconds = 0;
   const double vz = settled_velocity(spec, seconds);
   EXPECT_NEAR(-vz, stokes_terminal_velocity(), 1e-3 * stokes_terminal_velocity());
+}
+
+// One MPMD mpirun job instead of ZeroMQ: LIGGGHTS runs on MPI_COMM_SELF.
+TEST_F(DemAdapterRun, SettlingSphereOverTheMpiTransport) {
+  CaseSpec spec{"mpi", case_script()};
+  spec.transport = "mpi";
+  double seconds = 0;
+  const double vz = settled_velocity(spec, seconds);
+  EXPECT_NEAR(-vz, stokes_terminal_velocity(), 1e-3 * stokes_terminal_velocity());
+}
+
+// LIGGGHTS' error stop (MPI_Finalize + exit) before connecting must not leave the
+// MPI job waiting for this process forever.
+TEST_F(DemAdapterRun, LiggghtsErrorOverTheMpiTransportEndsTheJobWithItsMessage) {
+  CaseSpec spec{"mpi-error", replaced(case_script(), "gravity 9.81 vector", "gravity 9.81 vectr")};
+  spec.transport = "mpi";
+  spec.end = 0.01;
+  const auto r = run_pfc(write_case(spec));
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LT(r.seconds, 30);
+  EXPECT_NE(r.output.find("participant 'dem' reported an error"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ERROR: Illegal fix gravity command"), std::string::npos) << r.output;
 }
 
 // ---------------------------------------------------------------------------
@@ -411,8 +449,7 @@ std::string inserting_script() {
   return s;
 }
 
-TEST(DemAdapterRun, ParticlesInsertedFromZeroAndLeavingTheBoxAreFollowedByTag) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, ParticlesInsertedFromZeroAndLeavingTheBoxAreFollowedByTag) {
   CaseSpec spec{"insert", inserting_script()};
   spec.end = 0.12;
   const auto dir = write_case(spec);
@@ -460,8 +497,7 @@ TEST(DemAdapterRun, ParticlesInsertedFromZeroAndLeavingTheBoxAreFollowedByTag) {
 // ---------------------------------------------------------------------------
 // Invalid values stop the run naming participant, field, sync point and tag.
 
-TEST(DemAdapterRun, NaNForceFromTheFluidStopsTheRunNamingFieldSyncPointAndTag) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, NaNForceFromTheFluidStopsTheRunNamingFieldSyncPointAndTag) {
   CaseSpec spec{"nan", case_script()};
   spec.end = 0.02;
   spec.fluid_args = "--bad-value-at-window, \"5\", --bad-value, nan";
@@ -476,8 +512,7 @@ TEST(DemAdapterRun, NaNForceFromTheFluidStopsTheRunNamingFieldSyncPointAndTag) {
   EXPECT_EQ(states_in_trace(dir).size(), 6u) << "windows 0..5 completed";
 }
 
-TEST(DemAdapterRun, DivergedParticleIsCaughtBeforeItsStateIsSent) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, DivergedParticleIsCaughtBeforeItsStateIsSent) {
   // An infinite velocity; neighbour lists are rebuilt rarely so that LIGGGHTS
   // keeps the particle (instead of deleting it as lost) until the state is gathered.
   std::string script = replaced(case_script(), "neigh_modify    delay 0", "neigh_modify    delay 0 every 1000 check no");
@@ -507,34 +542,32 @@ std::string slow_script() {
   return replaced(s, "neigh_modify    delay 0", "neigh_modify    delay 0 every 1 check no");
 }
 
-TEST(DemAdapterRun, HeartbeatsKeepAWindowLongerThanTheTimeoutAlive) {
-  SKIP_WITHOUT_ADAPTER();
+TEST_F(DemAdapterRun, HeartbeatsKeepAWindowLongerThanTheTimeoutAlive) {
   CaseSpec spec{"heartbeat", slow_script()};
-  spec.window = 8e-3;  // 800 slow DEM steps
-  spec.end = 16e-3;
+  spec.window = 8e-3;  // one window of 800 slow DEM steps
+  spec.end = 8e-3;
   spec.timeout = 0.5;
   const auto dir = write_case(spec);
   const auto r = run_pfc(dir);
   ASSERT_EQ(r.exit_code, 0) << r.output << log_of(dir, "dem");
   const std::string dem = log_of(dir, "dem");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(dem, m, std::regex(R"(2 windows, 1600 DEM steps, .*; ([0-9.]+) s in all: ([0-9.]+) s )"
+  ASSERT_TRUE(std::regex_search(dem, m, std::regex(R"(1 windows, 800 DEM steps, .*; ([0-9.]+) s in all: ([0-9.]+) s )"
                                                    R"(in LIGGGHTS runs \((\d+) of them\))")))
       << dem;
   const double liggghts_seconds = std::stod(m[2]);
   const int runs = std::stoi(m[3]);
-  std::printf("[ measured ] 2 windows of 800 slow DEM steps: %.2f s in LIGGGHTS, in %d runs (timeout 0.5 s)\n",
+  std::printf("[ measured ] a window of 800 slow DEM steps: %.2f s in LIGGGHTS, in %d runs (timeout 0.5 s)\n",
               liggghts_seconds, runs);
-  EXPECT_GT(liggghts_seconds / 2, spec.timeout) << "each window must outlast the timeout for this test to mean anything";
-  EXPECT_GT(runs, 2 * 2) << "the windows ran in chunks";
+  EXPECT_GT(liggghts_seconds, 2 * spec.timeout) << "the window must outlast the timeout for this test to mean anything";
+  EXPECT_GT(runs, 2) << "the window ran in several chunks";
 }
 
-// The control: the same windows in one run each (no heartbeat in between) are stopped.
-TEST(DemAdapterRun, WindowWithoutHeartbeatIsStoppedByTheCouplersTimeout) {
-  SKIP_WITHOUT_ADAPTER();
+// The control: the same window in one run (no heartbeat in between) is stopped.
+TEST_F(DemAdapterRun, WindowWithoutHeartbeatIsStoppedByTheCouplersTimeout) {
   CaseSpec spec{"no-heartbeat", slow_script()};
   spec.window = 8e-3;
-  spec.end = 16e-3;
+  spec.end = 8e-3;
   spec.timeout = 0.5;
   const auto dir = write_case(spec);
   std::string text = read_text(dir / "case.yaml");
