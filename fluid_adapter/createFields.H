@@ -27,13 +27,35 @@ volScalarField p
     mesh
 );
 
-// Fluid volume fraction epsilon (1 without particles).
+// Fluid volume fraction epsilon (1 without particles). Without a 0/voidfraction
+// file: fixedValue 1 on open patches (inlets, outlets: gas enters free of
+// particles, so a fixed inlet velocity is the superficial one) and zeroGradient
+// on walls. A 0/voidfraction file of the case overrides this.
+wordList voidfractionPatchTypes(mesh.boundary().size(), zeroGradientFvPatchScalarField::typeName);
+forAll(mesh.boundary(), patchi)
+{
+    const word& type = mesh.boundary()[patchi].type();
+    if (type == "patch")
+    {
+        voidfractionPatchTypes[patchi] = fixedValueFvPatchScalarField::typeName;
+    }
+    else if (polyPatch::constraintType(type))
+    {
+        voidfractionPatchTypes[patchi] = type;    // cyclic, empty, symmetry, ...
+    }
+}
+IOobject voidfractionHeader("voidfraction", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE);
 volScalarField voidfraction
 (
-    IOobject("voidfraction", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
-    mesh,
-    dimensionedScalar("one", dimless, 1.0),
-    zeroGradientFvPatchScalarField::typeName
+    voidfractionHeader.typeHeaderOk<volScalarField>(true)
+  ? volScalarField(voidfractionHeader, mesh)
+  : volScalarField
+    (
+        IOobject("voidfraction", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
+        mesh,
+        dimensionedScalar("one", dimless, 1.0),
+        voidfractionPatchTypes
+    )
 );
 surfaceScalarField voidfractionf("voidfractionf", fvc::interpolate(voidfraction));
 
