@@ -66,6 +66,11 @@ surfaceScalarField phi
     voidfractionf*(fvc::interpolate(U) & mesh.Sf())
 );
 
+// Interstitial face flux phi/eps_f; its old value feeds the transient Rhie-Chow
+// correction (ddtCorr), without which the velocity decouples from the flux and
+// oscillates cell to cell when the inflow changes.
+surfaceScalarField phiI("phiI", phi/voidfractionf);
+
 // Semi-implicit momentum source S_p/rho_f = Ksl U - KslUp [eq. 11, per unit mass of fluid]:
 // Ksl = sum over the cell's particles of w Ksl_p / (rho_f V) [1/s].
 volScalarField Ksl

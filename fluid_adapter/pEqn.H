@@ -1,7 +1,7 @@
 // Pressure, model A: continuity d(eps)/dt + div(eps_f phi_i) = 0 with the
 // interstitial flux phi_i = phiHbyA - eps_f rAU_f snGrad(p) |S_f|.
 volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
-surfaceScalarField phiHbyA("phiHbyA", fvc::flux(HbyA));
+surfaceScalarField phiHbyA("phiHbyA", fvc::flux(HbyA) + voidfractionf*rAUf*fvc::ddtCorr(U, phiI));
 
 // Closed domains: balance the boundary flux before the body force enters it
 // (the gravity flux on walls is carried by the pressure, not by the velocity).
@@ -28,7 +28,8 @@ while (pimple.correctNonOrthogonal())
 
     if (pimple.finalNonOrthogonalIter())
     {
-        phi = voidfractionf*phiHbyA - pEqn.flux();          // superficial
+        phiI = phiHbyA - pEqn.flux()/voidfractionf;
+        phi = voidfractionf*phiI;                            // superficial
         p.relax();
         U = HbyA + rAU*fvc::reconstruct((phiForces - pEqn.flux()/voidfractionf)/rAUf);
         U.correctBoundaryConditions();
