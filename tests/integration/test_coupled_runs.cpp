@@ -131,6 +131,21 @@ void expect_dummies_checked_everything(const fs::path& dir, std::uint64_t window
   }
 }
 
+// Data messages in a trace and the last window they belong to.
+struct DataInTrace {
+  std::uint64_t messages = 0, last_window = 0;
+};
+DataInTrace data_in_trace(const fs::path& file) {
+  pfc::trace::TraceReader trace(file.string());
+  DataInTrace d;
+  for (std::size_t i = 0; i < trace.size(); ++i)
+    if (trace.header(i).kind == MessageKind::data) {
+      ++d.messages;
+      d.last_window = std::max(d.last_window, trace.header(i).sync_point);
+    }
+  return d;
+}
+
 }  // namespace
 
 TEST(CoupledRun, ZeroMqIpcExchangesEveryValueBitwiseFor100Windows) {
@@ -177,15 +192,9 @@ TEST(CoupledRunFaults, KilledParticipantEndsTheRunNamingItWithAReadableTrace) {
   EXPECT_NE(r.output.find("killed by signal 9"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("at sync point 50"), std::string::npos) << r.output;
   // The trace is readable and holds the 50 completed windows.
-  pfc::trace::TraceReader trace((dir / "trace.h5").string());
-  std::uint64_t last_data_window = 0, data = 0;
-  for (std::size_t i = 0; i < trace.size(); ++i)
-    if (trace.header(i).kind == MessageKind::data) {
-      ++data;
-      last_data_window = std::max(last_data_window, trace.header(i).sync_point);
-    }
-  EXPECT_GE(data, 50u * 5);
-  EXPECT_EQ(last_data_window, 49u);
+  const auto data = data_in_trace(dir / "trace.h5");
+  EXPECT_GE(data.messages, 50u * 5);
+  EXPECT_EQ(data.last_window, 49u);
 }
 
 TEST(CoupledRunFaults, SilentParticipantIsStoppedAfterTheTimeout) {
@@ -263,13 +272,7 @@ TEST(CoupledRunFaults, KilledParticipantInAnMpiJobIsNamedAndTheTraceStaysReadabl
   EXPECT_LT(r.seconds, o.timeout + 10);
   // mpirun stops the whole job when one process dies; pfc names the participant behind the rank.
   EXPECT_NE(r.output.find("participant 'dem' was killed by signal 9"), std::string::npos) << r.output;
-  pfc::trace::TraceReader trace((dir / "trace.h5").string());
-  std::uint64_t data = 0, last = 0;
-  for (std::size_t i = 0; i < trace.size(); ++i)
-    if (trace.header(i).kind == MessageKind::data) {
-      ++data;
-      last = std::max(last, trace.header(i).sync_point);
-    }
-  EXPECT_EQ(data, 30u * 5) << "the 30 completed windows";
-  EXPECT_EQ(last, 29u);
+  const auto data = data_in_trace(dir / "trace.h5");
+  EXPECT_EQ(data.messages, 30u * 5) << "the 30 completed windows";
+  EXPECT_EQ(data.last_window, 29u);
 }
