@@ -17,24 +17,14 @@
 
 #include "pfc/models/drag_law.hpp"
 #include "pfc/models/particle_fluid.hpp"
+#include "solver_test_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// Replaces the first match of `pattern` in file `p` by `replacement`; fails the test if absent.
-void edit(const fs::path& p, const std::string& pattern, const std::string& replacement) {
-  std::string text = read_file(p);
-  const std::regex re(pattern);
-  ASSERT_TRUE(std::regex_search(text, re)) << pattern << " not in " << p;
-  text = std::regex_replace(text, re, replacement, std::regex_constants::format_first_only);
-  std::ofstream(p) << text;
-}
+using pfc::test::edit;
+using pfc::test::read_file;
 
 struct Settling {
   std::string law = "stokes";
@@ -60,10 +50,7 @@ std::string number(double v) {
 }
 
 Outcome run_settling(const std::string& name, const Settling& s) {
-  const fs::path dir = fs::temp_directory_path() / ("pfc-settling-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::copy(fs::path(PFC_SOURCE_DIR) / "cases" / "settling_sphere", dir, fs::copy_options::recursive);
-  fs::remove_all(dir / "run");
+  const fs::path dir = pfc::test::copy_case("settling_sphere", name);
   edit(dir / "fluid/constant/couplingProperties", R"(dragLaw\s+\w+;)", "dragLaw " + s.law + ";");
   edit(dir / "fluid/constant/transportProperties", R"(nu\s+[-+.eE0-9]+;)", "nu " + number(s.mu / s.rho_f) + ";");
   edit(dir / "fluid/constant/transportProperties", R"(rho\s+[-+.eE0-9]+;)", "rho " + number(s.rho_f) + ";");
@@ -85,11 +72,9 @@ Outcome run_settling(const std::string& name, const Settling& s) {
   edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: " + number(s.end));
 
   Outcome o;
-  const std::string cmd = std::string(PFC_BIN_DIR) + "/pfc run --no-progress " + (dir / "case.yaml").string() + " > " +
-                          (dir / "pfc.out").string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.output = read_file(dir / "pfc.out");
+  const auto run = pfc::test::run_pfc(dir / "case.yaml");
+  o.exit_code = run.exit_code;
+  o.output = run.output;
   // LIGGGHTS prints t, y, vy every window (fix print in the case's script).
   std::ifstream in(dir / "dem" / "particle_velocity.txt");
   std::vector<std::pair<double, double>> tv;
