@@ -14,11 +14,7 @@ fvVectorMatrix UEqn
 UEqn.relax();
 
 volScalarField rAU(1.0/UEqn.A());
-// Face value of 1/A: the inverse of the interpolated A (a harmonic mean of rAU). In a
-// packed bed A is dominated by the drag, and flow through two cells in series sees
-// the mean of their resistances; the linear mean of rAU would take the mean of their
-// conductances and gave an Ergun bed 30% too little pressure drop.
-surfaceScalarField rAUf("rAUf", 1.0/fvc::interpolate(UEqn.A()));
+surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
 // eps g as a face flux of the interstitial velocity.
 surfaceScalarField phiForces("phiForces", rAUf*voidfractionf*(g & mesh.Sf()));
 

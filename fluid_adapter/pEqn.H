@@ -31,13 +31,7 @@ while (pimple.correctNonOrthogonal())
         phiI = phiHbyA - pEqn.flux()/voidfractionf;
         phi = voidfractionf*phiI;                            // superficial
         p.relax();
-        // The cell velocity is reconstructed from the conservative superficial flux and
-        // divided by the cell's eps, so eps U carries the flux exactly.
-        // The usual HbyA + rAU*reconstruct(...) keeps an odd-even mode of HbyA that the
-        // flux cannot see; across a bed surface, where rAU jumps by the implicit drag,
-        // it grew until the layer averages of eps U were -100%..+180% off the inflow of
-        // an Ergun bed and the drag 30% low. The reconstruction is exact for uniform flow.
-        U = fvc::reconstruct(phi)/voidfraction;
+        U = HbyA + rAU*fvc::reconstruct((phiForces - pEqn.flux()/voidfractionf)/rAUf);
         U.correctBoundaryConditions();
     }
 }
