@@ -2,7 +2,7 @@
 // transport and a plain memcpy of the same bytes, measured in the same run.
 // It prints figures (a table and PASS/MISS against the targets); it is not a test.
 //
-//   bench_sync_point            full run (~3-4 min on 2 cores)
+//   bench_sync_point            full run (~3 min on 2 cores)
 //   bench_sync_point --quick    sub-minute run, fewer repetitions
 //
 // What is measured (docs/benchmarks.md):
@@ -17,9 +17,11 @@
 //    child processes (as `pfc run` does). mpi: one MPMD mpirun whose first
 //    application is this program in `serve` mode (as `pfc run` does with `pfc serve`).
 //  * raw: a bare ping-pong of the same bytes between two processes: ZeroMQ PAIR
-//    sockets (1 MiB multipart parts, buffers reused, copy in on send, copy out on
-//    receive) on the same ipc/tcp endpoint kind, or MPI_Send/MPI_Recv of the whole
-//    array under `mpirun -np 2`.
+//    sockets (separate 1 MiB frames, buffers reused: copied in on send, received
+//    straight into the array) on the same ipc/tcp endpoint kind, or
+//    MPI_Send/MPI_Recv of the whole array under `mpirun -np 2`.
+//  * each measurement is repeated in rounds (3; 1 with --quick) spread over the
+//    run; the table shows the round with the lowest median.
 //  * memcpy: one process copying the same bytes between two warm buffers.
 // The program starts itself in hidden modes (participant, serve, raw-zmq-echo,
 // raw-mpi) for the other processes.
@@ -689,7 +691,8 @@ std::string mark(bool pass) { return pass ? "PASS" : "MISS"; }
 struct Row {
   std::string transport;
   std::uint64_t n;
-  Stats raw, pfc, traced, copy;
+  Stats raw, pfc, traced, copy;  // raw, pfc, traced: the round with the lowest median
+  std::vector<double> raw_rounds, pfc_rounds, traced_rounds;  // median of each round [us]
 };
 
 std::string machine_text() {
@@ -707,6 +710,9 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
                   bool tuned, double seconds) {
   std::printf("\n## pfc sync point vs raw transport (%s run%s, %.0f s)\n\n", quick ? "quick" : "full",
               tuned ? ", --tune-malloc" : "", seconds);
+  if (!rows.empty() && rows.front().pfc_rounds.size() > 1)
+    std::printf("Each figure is the best of %zu rounds (lowest median of the round's round trips).\n",
+                rows.front().pfc_rounds.size());
   std::printf("Machine: %s. Round trips are medians; bandwidth = 2 x array bytes / round trip\n", machine_text().c_str());
   std::printf("(bytes delivered per second, both directions); memcpy = array bytes / time of one copy.\n\n");
   std::printf("| transport | doubles | raw RT [us] | pfc RT [us] | pfc/raw | raw BW [GB/s] | pfc BW [GB/s] | pfc/raw BW "
@@ -748,12 +754,17 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
     std::printf("  %-8s pfc RT <= 2x raw at 1e3: %s; pfc BW >= 80%% of raw at 1e7: %s; tracing <= 2x: %s%s\n",
                 t.c_str(), small.c_str(), large.c_str(), mark(trace_ok).c_str(), traced.c_str());
   }
-  std::printf("\nSpread (min / mean / median [us], measured round trips n):\n");
+  std::printf("\nSpread: the median of each round [us] (the table shows the lowest), and min / mean of that round:\n");
+  auto rounds_text = [](const std::vector<double>& v) {
+    std::string t;
+    for (double x : v) t += fmt::format("{}{:.1f}", t.empty() ? "" : " ", x);
+    return t.empty() ? std::string("-") : t;
+  };
   for (const Row& r : rows)
-    std::printf("  %-8s %5s  raw %.1f / %.1f / %.1f (n=%d)  pfc %.1f / %.1f / %.1f (n=%d)  traced %.1f / %.1f / %.1f (n=%d)\n",
-                r.transport.c_str(), doubles_text(r.n).c_str(), r.raw.min_us, r.raw.mean_us, r.raw.median_us, r.raw.n,
-                r.pfc.min_us, r.pfc.mean_us, r.pfc.median_us, r.pfc.n, r.traced.min_us, r.traced.mean_us,
-                r.traced.median_us, r.traced.n);
+    std::printf("  %-8s %4s  raw [%s] %.1f/%.1f  pfc [%s] %.1f/%.1f  traced [%s] %.1f/%.1f\n", r.transport.c_str(),
+                doubles_text(r.n).c_str(), rounds_text(r.raw_rounds).c_str(), r.raw.min_us, r.raw.mean_us,
+                rounds_text(r.pfc_rounds).c_str(), r.pfc.min_us, r.pfc.mean_us, rounds_text(r.traced_rounds).c_str(),
+                r.traced.min_us, r.traced.mean_us);
   if (trace_alone.empty()) return;
   std::printf("\nPieces, in this process: XXH3 payload checksum of one array; the trace writer alone (one window = x "
               "and y\nin 1 MiB pieces + flush(), as the coupler records them); write(2) of the same bytes to the same "
@@ -772,14 +783,17 @@ struct DriverOptions {
   std::vector<std::string> parts{"raw", "pfc", "traced"};
   std::vector<std::uint64_t> sizes;  // override of the plan
   std::vector<int> windows;
+  int rounds = 0;  // 0: 3, or 1 with --quick
 };
 
 int driver_main(const DriverOptions& o) {
   const bool quick = o.quick;
   Plan plan;
   plan.sizes = {1000, 10000, 100000, 1000000, 10000000};
-  plan.windows = quick ? std::vector<int>{300, 200, 60, 12, 5} : std::vector<int>{3000, 2000, 600, 100, 14};
+  // Round trips per size and round (the first 2 of each are not measured).
+  plan.windows = quick ? std::vector<int>{300, 200, 60, 12, 5} : std::vector<int>{1000, 600, 200, 32, 6};
   plan.warmup = 2;
+  const int rounds_count = o.rounds > 0 ? o.rounds : quick ? 1 : 3;
   if (!o.sizes.empty()) {
     plan.sizes = o.sizes;
     plan.windows = o.windows;
@@ -818,22 +832,40 @@ int driver_main(const DriverOptions& o) {
     }
   } cleanup{dir, o.keep};
   const Results copy = memcpy_figures(plan, quick ? 5 : 15);
-  std::vector<Row> rows;
+  // Rounds spread each measurement over the run, so a burst of load from other
+  // programs spoils one round of it, not the figure: the table takes the round
+  // with the lowest median.
+  std::vector<RunSpec> specs;
   for (const auto& label : o.transports) {
-    RunSpec spec;
-    spec.label = label;
-    if (label == "zmq-ipc") spec = {label, "zmq", "ipc"};
-    else if (label == "zmq-tcp") spec = {label, "zmq", "tcp"};
-    else if (label == "mpi") spec = {label, "mpi", ""};
+    if (label == "zmq-ipc") specs.push_back({label, "zmq", "ipc"});
+    else if (label == "zmq-tcp") specs.push_back({label, "zmq", "tcp"});
+    else if (label == "mpi") specs.push_back({label, "mpi", ""});
     else throw pfc::UserError("unknown transport '" + label + "'; expected zmq-ipc, zmq-tcp or mpi");
-    std::fprintf(stderr, "[%6.1f s] %s: raw ping-pong\n", elapsed(), label.c_str());
-    Results raw, pfc, traced;
-    if (wanted("raw")) raw = spec.type == "mpi" ? raw_mpi(plan, dir) : raw_zmq(plan, spec.protocol, dir);
-    std::fprintf(stderr, "[%6.1f s] %s: pfc, trace off\n", elapsed(), label.c_str());
-    if (wanted("pfc")) pfc = run_pfc(spec, plan, false, dir);
-    std::fprintf(stderr, "[%6.1f s] %s: pfc, trace on\n", elapsed(), label.c_str());
-    if (wanted("traced")) traced = run_pfc(spec, plan, true, dir);
-    for (const std::uint64_t n : plan.sizes) rows.push_back({label, n, raw[n], pfc[n], traced[n], copy.at(n)});
+  }
+  std::vector<Row> rows;
+  for (const auto& spec : specs)
+    for (const std::uint64_t n : plan.sizes) rows.push_back({spec.label, n, {}, {}, {}, copy.at(n), {}, {}, {}});
+  auto keep_best = [](Stats& best, std::vector<double>& rounds, const Stats& s) {
+    rounds.push_back(s.median_us);
+    if (best.n == 0 || s.median_us < best.median_us) best = s;
+  };
+  for (int round = 0; round < rounds_count; ++round) {
+    for (const auto& spec : specs) {
+      const std::string label = fmt::format("{} (round {}/{})", spec.label, round + 1, rounds_count);
+      Results raw, pfc, traced;
+      std::fprintf(stderr, "[%6.1f s] %s: raw ping-pong\n", elapsed(), label.c_str());
+      if (wanted("raw")) raw = spec.type == "mpi" ? raw_mpi(plan, dir) : raw_zmq(plan, spec.protocol, dir);
+      std::fprintf(stderr, "[%6.1f s] %s: pfc, trace off\n", elapsed(), label.c_str());
+      if (wanted("pfc")) pfc = run_pfc(spec, plan, false, dir);
+      std::fprintf(stderr, "[%6.1f s] %s: pfc, trace on\n", elapsed(), label.c_str());
+      if (wanted("traced")) traced = run_pfc(spec, plan, true, dir);
+      for (Row& r : rows) {
+        if (r.transport != spec.label) continue;
+        if (wanted("raw")) keep_best(r.raw, r.raw_rounds, raw.at(r.n));
+        if (wanted("pfc")) keep_best(r.pfc, r.pfc_rounds, pfc.at(r.n));
+        if (wanted("traced")) keep_best(r.traced, r.traced_rounds, traced.at(r.n));
+      }
+    }
   }
   std::map<std::uint64_t, TraceFigures> trace_alone;
   if (o.trace_probe) {
@@ -856,12 +888,13 @@ int main(int argc, char** argv) {
   app.add_option("--parts", o.parts, "which of raw, pfc, traced (default: all)")->delimiter(',');
   app.add_option("--sizes", o.sizes, "array sizes [doubles] instead of 1e3..1e7")->delimiter(',');
   app.add_option("--windows", o.windows, "round trips per size (with --sizes), the first 2 not measured")->delimiter(',');
+  app.add_option("--rounds", o.rounds, "repeat every measurement this often, report the best round (default 3, --quick 1)");
   app.add_flag("--keep", o.keep, "keep the work folder in /tmp (case files, logs)");
   app.add_flag("!--no-trace-probe", o.trace_probe, "skip the trace-writer-alone figures");
   bool& tune_malloc = o.tuned;
   app.add_flag("--tune-malloc", tune_malloc,
-               "run every process with MALLOC_MMAP_THRESHOLD_=32 MiB and MALLOC_TRIM_THRESHOLD_=256 MiB "
-               "(glibc stops returning and re-faulting the memory of each 1 MiB frame)");
+               "run every process with MALLOC_MMAP_THRESHOLD_=32 MiB, MALLOC_TRIM_THRESHOLD_=256 MiB and "
+               "MALLOC_ARENA_MAX=1 (glibc stops returning and re-faulting the memory of each 1 MiB frame)");
 
   // Hidden modes: the other processes of a measurement.
   Plan plan;
@@ -892,6 +925,7 @@ int main(int argc, char** argv) {
       // glibc reads these at start-up: start again with them, for this process and every child.
       ::setenv("MALLOC_MMAP_THRESHOLD_", "33554432", 1);
       ::setenv("MALLOC_TRIM_THRESHOLD_", "268435456", 1);
+      ::setenv("MALLOC_ARENA_MAX", "1", 1);  // ZeroMQ's I/O thread allocates received frames in its own arena otherwise
       const std::string self = self_path();
       ::execv(self.c_str(), argv);
       throw pfc::UserError("cannot restart with the tuned malloc settings");
