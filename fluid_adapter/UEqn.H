@@ -13,17 +13,9 @@ fvVectorMatrix UEqn
 );
 UEqn.relax();
 
-volScalarField rAU(1.0/UEqn.A());
-surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
-// eps g as a face flux of the interstitial velocity.
-surfaceScalarField phiForces("phiForces", rAUf*voidfractionf*(g & mesh.Sf()));
-
 if (pimple.momentumPredictor())
 {
-    solve
-    (
-        UEqn
-     ==
-        fvc::reconstruct(voidfractionf*((g & mesh.Sf()) - fvc::snGrad(p)*mesh.magSf()))
-    );
+    // gradp: the Gauss gradient of the consistent face pressures (pEqn.H), the one
+    // the corrector and the particles use.
+    solve(UEqn == voidfraction*(g - gradp));
 }

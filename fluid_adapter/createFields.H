@@ -88,6 +88,16 @@ volVectorField KslUp
     zeroGradientFvPatchVectorField::typeName
 );
 
+// Cell pressure gradient (kinematic) from one consistent pressure per face
+// (seriesFaceInterpolation.H); the momentum equation and the particles'
+// pressure-gradient force (eq. 7) both use it. Registered as "gradp".
+volVectorField gradp
+(
+    IOobject("gradp", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),
+    fvc::grad(p),
+    zeroGradientFvPatchVectorField::typeName
+);
+
 label pRefCell = 0;
 scalar pRefValue = 0.0;
 setRefCell(p, pimple.dict(), pRefCell, pRefValue);

@@ -1,37 +1,109 @@
-// Pressure, model A: continuity d(eps)/dt + div(eps_f phi_i) = 0 with the
-// interstitial flux phi_i = phiHbyA - eps_f rAU_f snGrad(p) |S_f|.
-volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
-surfaceScalarField phiHbyA("phiHbyA", fvc::flux(HbyA) + voidfractionf*rAUf*fvc::ddtCorr(U, phiI));
+// Pressure, model A: continuity d(eps)/dt + div(q) = 0 for the superficial face
+// flux q = K_f (drive_f . S_f - snGrad(p) |S_f|), K = eps^2 rAU, drive = H/eps + g,
+// with the face values of two half cells in series (seriesFaceInterpolation.H),
+// so that the pressure drop across the edge of a packed bed is not lost and the
+// cell velocity (which the drag uses) stays equal to the flux there.
+volScalarField rAU(1.0/UEqn.A());
+const volVectorField H(UEqn.H());
+volVectorField HbyA(constrainHbyA(rAU*H, U, p));
+const volScalarField K("K", sqr(voidfraction)*rAU);      // superficial conductance [s]
+const surfaceScalarField Kf(seriesConductance(K));
 
-// Closed domains: balance the boundary flux before the body force enters it
-// (the gravity flux on walls is carried by the pressure, not by the velocity).
+// The flux without the pressure, plus the transient Rhie-Chow term (ddtCorr),
+// without which the velocity oscillates cell to cell when the inflow changes.
+surfaceScalarField qHbyA
+(
+    "qHbyA",
+    Kf*(seriesDriveFlux(H/voidfraction + g) + fvc::ddtCorr(U, phiI))
+);
+
+// Patches with a given velocity (inlets, no-slip walls) or a given normal velocity
+// (slip walls) take their superficial flux eps_b U_b . S_b: a fixedFluxPressure
+// patch gets the gradient that delivers it, which is also the face pressure the
+// first cell sees (gravity at walls, the bed on an inlet); on other patches with
+// a fixed velocity the flux is set.
+auto givenFlux = [&](const label patchi)
+{
+    return tmp<scalarField>
+    (
+        voidfraction.boundaryField()[patchi]*(U.boundaryField()[patchi] & mesh.Sf().boundaryField()[patchi])
+    );
+};
+auto fluxIsGiven = [&](const label patchi)
+{
+    return !U.boundaryField()[patchi].coupled()
+        && (U.boundaryField()[patchi].fixesValue() || isA<fixedFluxPressureFvPatchScalarField>(p.boundaryField()[patchi]));
+};
+forAll(U.boundaryField(), patchi)
+{
+    if (!fluxIsGiven(patchi))
+    {
+        continue;
+    }
+    const scalarField given(givenFlux(patchi));
+    const scalarField& magSfb = mesh.magSf().boundaryField()[patchi];
+    fvPatchScalarField& pb = p.boundaryFieldRef()[patchi];
+    if (isA<fixedFluxPressureFvPatchScalarField>(pb))
+    {
+        refCast<fixedFluxPressureFvPatchScalarField>(pb).updateSnGrad
+        (
+            (qHbyA.boundaryField()[patchi] - given)/(magSfb*Kf.boundaryField()[patchi])
+        );
+    }
+    else
+    {
+        qHbyA.boundaryFieldRef()[patchi] = given + Kf.boundaryField()[patchi]*pb.snGrad()*magSfb;
+    }
+}
+
+// Closed domains: the boundary fluxes must balance for the pressure to exist.
+// adjustPhi checks the patches whose flux is given against the others, so it sees
+// the given fluxes (on fixedFluxPressure patches qHbyA still holds the part the
+// pressure gradient takes away), and scales the outflow of the other patches.
 if (p.needReference())
 {
-    adjustPhi(phiHbyA, U, p);
+    surfaceScalarField qBalanced("qBalanced", qHbyA);
+    forAll(U.boundaryField(), patchi)
+    {
+        if (fluxIsGiven(patchi))
+        {
+            qBalanced.boundaryFieldRef()[patchi] = givenFlux(patchi);
+        }
+    }
+    adjustPhi(qBalanced, U, p);
+    forAll(U.boundaryField(), patchi)
+    {
+        if (!U.boundaryField()[patchi].coupled() && !fluxIsGiven(patchi))
+        {
+            qHbyA.boundaryFieldRef()[patchi] = qBalanced.boundaryField()[patchi];
+        }
+    }
 }
-phiHbyA += phiForces;
-
-// Diffusivity of the interstitial flux: eps_f rAU_f.
-surfaceScalarField Dp("Dp", voidfractionf*rAUf);
-constrainPressure(p, U, phiHbyA, Dp);
 
 while (pimple.correctNonOrthogonal())
 {
     fvScalarMatrix pEqn
     (
-        fvm::laplacian(voidfractionf*Dp, p)
+        fvm::laplacian(Kf, p)
      ==
-        fvc::ddt(voidfraction) + fvc::div(voidfractionf*phiHbyA)
+        fvc::ddt(voidfraction) + fvc::div(qHbyA)
     );
     pEqn.setReference(pRefCell, pRefValue);
     pressureResidual = pEqn.solve().initialResidual();
 
     if (pimple.finalNonOrthogonalIter())
     {
-        phiI = phiHbyA - pEqn.flux()/voidfractionf;
-        phi = voidfractionf*phiI;                            // superficial
+        phi = qHbyA - pEqn.flux();                           // superficial
+        phiI = phi/voidfractionf;                            // interstitial
         p.relax();
-        U = HbyA + rAU*fvc::reconstruct((phiForces - pEqn.flux()/voidfractionf)/rAUf);
+        // The cell pressure gradient from the one pressure per face; the velocity
+        // obeys its cell's momentum equation with it.
+        gradp = fvc::surfaceIntegrate
+        (
+            consistentFacePressure(p, K, voidfraction*HbyA + K*g)*mesh.Sf()
+        );
+        gradp.correctBoundaryConditions();
+        U = HbyA + rAU*voidfraction*(g - gradp);
         U.correctBoundaryConditions();
     }
 }

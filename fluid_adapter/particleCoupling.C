@@ -27,6 +27,14 @@ ParticleCoupling::ParticleCoupling(const Foam::fvMesh& mesh, const Foam::diction
                                 properties.name().c_str(), solid_fraction_max_));
   drag_law_ = models::make_drag_law(drag_law_name_);
   void_fraction_ = make_void_fraction_model(void_fraction_name_, mesh, properties);
+  const Foam::word interpolation = properties.getOrDefault<Foam::word>("interpolation", "cell");
+  if (interpolation == "linear")
+    linear_interpolation_ = true;
+  else if (interpolation != "cell")
+    throw UserError(fmt::format("{}: interpolation '{}' is unknown; use cell (the void fraction model's cell "
+                                "weights) or linear (paper eqs. 12-13: cell value plus Gauss gradient times "
+                                "the offset from the cell centre)",
+                                properties.name().c_str(), interpolation.c_str()));
 }
 
 ParticleCoupling::~ParticleCoupling() = default;
@@ -193,6 +201,10 @@ void ParticleCoupling::update_drag(const Foam::volVectorField& U, const Foam::vo
   K = 0;
   Kv = Foam::Zero;
   ksl_.assign(n, 0.0);
+  correction_.assign(linear_interpolation_ ? n : 0, Foam::Zero);
+  Foam::tmp<Foam::volTensorField> gradU;
+  if (linear_interpolation_) gradU = Foam::fvc::grad(U);
+  const auto& centres = mesh_.C();
   for (std::size_t i = 0; i < n; ++i) {
     if (offset_[i] == offset_[i + 1]) continue;  // outside the mesh
     double eps = 0;
@@ -200,6 +212,14 @@ void ParticleCoupling::update_drag(const Foam::volVectorField& U, const Foam::vo
     for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
       eps += weights_[k].weight * voidfraction[weights_[k].cell];
       u += weights_[k].weight * U[weights_[k].cell];
+    }
+    if (linear_interpolation_) {
+      // Eq. 12 in the particle's cell; the difference to the weighted cell value is
+      // kept so that the force and the fluid's source use the same velocity.
+      const Foam::label c = cell_[i];
+      const Foam::vector u_linear = U[c] + ((particles_.x[i] - centres[c]) & gradU()[c]);
+      correction_[i] = u_linear - u;
+      u = u_linear;
     }
     models::DragInput in;
     in.eps = std::min(std::max(eps, 1.0 - solid_fraction_max_), 1.0);
@@ -212,7 +232,9 @@ void ParticleCoupling::update_drag(const Foam::volVectorField& U, const Foam::vo
       const Foam::label c = weights_[k].cell;
       const double a = weights_[k].weight * ksl_[i] / (rho_f_ * V[c]);
       K[c] += a;
-      Kv[c] += a * particles_.v[i];
+      // S/rho = K U - Kv = sum w Ksl (U + correction - v) / (rho V): the drag the
+      // particle gets, with its interpolated velocity, is what the fluid loses.
+      Kv[c] += a * (linear_interpolation_ ? particles_.v[i] - correction_[i] : particles_.v[i]);
     }
   }
   Kcell.correctBoundaryConditions();
@@ -225,7 +247,18 @@ void ParticleCoupling::compute_forces(const Foam::volVectorField& U, const Foam:
                                       CouplingReport& report) {
   const auto t0 = Clock::now();
   const std::size_t n = particles_.size();
-  const Foam::volVectorField gradp(Foam::fvc::grad(p));  // kinematic: times rho_f gives N/m3
+  // The solver's cell pressure gradient (consistent face pressures, pEqn.H), so that the
+  // pressure forces on fluid and particles add up to the boundary pressures; kinematic:
+  // times rho_f gives N/m3. fvc::grad(p) where no solver registered one.
+  const Foam::word gradpName("gradp");
+  const Foam::tmp<Foam::volVectorField> tgradp =
+      p.mesh().foundObject<Foam::volVectorField>(gradpName)
+          ? Foam::tmp<Foam::volVectorField>(p.mesh().lookupObject<Foam::volVectorField>(gradpName))
+          : Foam::fvc::grad(p);
+  const Foam::volVectorField& gradp = tgradp();
+  Foam::tmp<Foam::volTensorField> gradGradp;
+  if (linear_interpolation_) gradGradp = Foam::fvc::grad(gradp);
+  const auto& centres = mesh_.C();
   forces.assign(3 * n, 0.0);
   if (implicit) implicit->assign(4 * n, 0.0);
   Foam::vector drag_sum = Foam::Zero;
@@ -236,6 +269,13 @@ void ParticleCoupling::compute_forces(const Foam::volVectorField& U, const Foam:
     for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) {
       u += weights_[k].weight * U[weights_[k].cell];
       gp += weights_[k].weight * gradp[weights_[k].cell];
+    }
+    if (linear_interpolation_) {
+      // Eqs. 12-13: the velocity as in update_drag (the cell values of this step plus
+      // the interpolation's offset from them), the pressure gradient from its cell.
+      const Foam::label c = cell_[i];
+      u += correction_[i];
+      gp = gradp[c] + ((particles_.x[i] - centres[c]) & gradGradp()[c]);
     }
     const Foam::vector drag = ksl_[i] * (u - particles_.v[i]);
     const Foam::vector pressure = -volume_of(particles_.r[i]) * rho_f_ * gp;  // eq. 7, with buoyancy

@@ -90,6 +90,10 @@ class ParticleCoupling {
   std::vector<std::size_t> offset_;
   std::vector<CellWeight> weights_;
   std::vector<double> ksl_;  // [N s/m] per particle
+  // interpolation linear (eqs. 12-13): per particle, the linearly interpolated fluid
+  // velocity minus the weighted cell velocity, from the U of update_drag [m/s].
+  bool linear_interpolation_ = false;
+  std::vector<Foam::vector> correction_;
 };
 
 }  // namespace pfc::fluid

@@ -21,6 +21,8 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "pimpleControl.H"
 #include "constrainHbyA.H"
 #include "constrainPressure.H"
+#include "fixedFluxPressureFvPatchScalarField.H"
+#include "seriesFaceInterpolation.H"
 #include "fixedValueFvPatchFields.H"
 #include "zeroGradientFvPatchFields.H"
 

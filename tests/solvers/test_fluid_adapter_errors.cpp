@@ -39,6 +39,16 @@ TEST(FluidAdapterErrors, UnknownVoidFractionModelIsNamedWithTheKnownOnes) {
       << r.output;
 }
 
+TEST(FluidAdapterErrors, UnknownInterpolationIsNamedWithTheKnownOnes) {
+  const auto dir = copy_case("settling_sphere", "interpolation");
+  edit(dir / "fluid/constant/couplingProperties", R"(voidFractionModel\s+\w+;)",
+       "voidFractionModel centre;\ninterpolation cellPoint;");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("couplingProperties: interpolation 'cellPoint' is unknown; use cell"), std::string::npos)
+      << r.output;
+}
+
 // The DEM box reaches 10 mm above the fluid mesh; the particle starts there.
 TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreReportedAndStopTheRunWhenAsked) {
   const auto dir = copy_case("settling_sphere", "outside");

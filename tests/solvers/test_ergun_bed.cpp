@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// cases/ergun_bed with the real solvers (about 3 min): 10,000 spheres poured and
+// settled in LIGGGHTS, gas ramped through them in pfcFluidFoam. The case's check
+// compares the pressure drop with Ergun's equation (the reference, with the
+// porosity and height the DEM measures; 5% below U_mf as 10-window means) and with
+// the bed's buoyant weight above U_mf (3%); this test runs the case and the check
+// and asserts both figures, so a regression names the number that moved.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <regex>
+
+#include "solver_test_support.hpp"
+
+namespace {
+
+using namespace pfc::test;
+
+// The case's input files only (no time folders, logs or plots of earlier runs).
+fs::path copy_ergun_inputs() {
+  const fs::path src = fs::path(PFC_SOURCE_DIR) / "cases" / "ergun_bed";
+  const fs::path dir = fs::temp_directory_path() / ("pfc-ergun_bed-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "dem");
+  fs::create_directories(dir / "fluid" / "constant");
+  for (const char* f : {"case.yaml", "check"}) fs::copy_file(src / f, dir / f);
+  fs::copy_file(src / "dem" / "in.liggghts", dir / "dem" / "in.liggghts");
+  fs::copy(src / "fluid" / "0", dir / "fluid" / "0", fs::copy_options::recursive);
+  fs::copy(src / "fluid" / "system", dir / "fluid" / "system", fs::copy_options::recursive);
+  for (const char* f : {"couplingProperties", "g", "transportProperties"})
+    fs::copy_file(src / "fluid" / "constant" / f, dir / "fluid" / "constant" / f);
+  return dir;
+}
+
+double number_after(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(pattern))) {
+    ADD_FAILURE() << "'" << pattern << "' not in the check's output:\n" << text;
+    return NAN;
+  }
+  return std::stod(m[1].str());
+}
+
+}  // namespace
+
+TEST(ErgunBed, PressureDropFollowsErgunThenCarriesTheBed) {
+  const fs::path dir = copy_ergun_inputs();
+  const PfcRun run = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  const fs::path out = dir / "check.out";
+  const std::string cmd = "/usr/bin/python3 " + (dir / "check").string() + " > " + out.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string report = read_file(out);
+  std::printf("%s", report.c_str());
+
+  const double below = number_after(report, R"(slip velocity, 10-window means .*; largest ([0-9.]+)%)");
+  const double plateau = number_after(report, R"(= ([0-9.]+) x bed weight)");
+  EXPECT_LE(below, 5.0) << "largest error of the pressure drop against Ergun below U_mf [%]";
+  EXPECT_NEAR(plateau, 1.0, 0.03) << "pressure drop above U_mf over the bed's buoyant weight";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << report;
+  if (HasFailure())
+    std::printf("[ergun_bed] the run is kept in %s\n", dir.c_str());
+  else
+    fs::remove_all(dir);
+}
