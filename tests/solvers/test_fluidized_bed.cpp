@@ -8,7 +8,7 @@
 //    0.15 over the second half (the paper's Fig. 3);
 //  - no particle leaves the mesh, and Newton's third law holds to 1e-10 in every window;
 //  - the first window, the packed bed at 3 U_mf, carries the Beetstra fixed-bed
-//    pressure drop of its packing within 15%;
+//    pressure drop of its packing within 5%;
 //  - the gas pays what the particles get: the fluid force on all particles (as LIGGGHTS
 //    applies it, dem/bed.txt) equals dP A - rho_f g H A within 2% of the bed weight on
 //    average over the second half (the gas's own inertia and wall shear are < 0.1%).
@@ -180,8 +180,10 @@ TEST(FluidizedBed, ShortRunPressureDropCarriesTheBedWeight) {
   const double slip = u_inlet / eps;
   const double ksl = beetstra->ksl({eps, 2 * r_p, rho_f, rho_f * nu_f, slip});
   const double fixed_bed = (1 - eps) / v_p * ksl * slip / eps * bed_height / weight_per_area;
-  // +-0.01 in eps moves it by -8..+9%; the packing is looser at the walls.
-  EXPECT_NEAR(dp_star[0], fixed_bed, 0.15 * fixed_bed)
+  // Measured +1.3% (3.782 against 3.735; linear interpolation +1.5%); +-0.01 in eps moves the
+  // reference by -8..+9%, and a cell velocity decoupled from the flux at the bed's edges (the
+  // linear face values before seriesFaceInterpolation.H) gave -6%.
+  EXPECT_NEAR(dp_star[0], fixed_bed, 0.05 * fixed_bed)
       << "packed bed (eps " << eps << ", height " << bed_height << " m): dP* " << dp_star[0];
 
   // The momentum balance of the gas: what the particles get from the gas in DEM window
