@@ -27,6 +27,7 @@ add_subdirectory(core)
 add_subdirectory(coupler)
 add_subdirectory(fluid_adapter/models)
 add_subdirectory(test_participants)
+add_subdirectory(replay)  # pfc-replay: plays one participant of a recorded run from its trace
 add_subdirectory(dem_adapter)  # builds only when LIGGGHTS_FOUND (guard inside)
 if(OpenFOAM_FOUND)
   add_subdirectory(fluid_adapter)

@@ -22,6 +22,7 @@
 #include "pfc/core/case_config.hpp"
 #include "pfc/core/user_error.hpp"
 #include "script_check.hpp"
+#include "window_timings.hpp"
 
 namespace fs = std::filesystem;
 using pfc::UserError;
@@ -29,6 +30,7 @@ using pfc::client::Participant;
 using pfc::dem::Coupling;
 using pfc::dem::Liggghts;
 using pfc::dem::TagArray;
+using pfc::dem::WindowTimings;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -154,8 +156,13 @@ const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
 class DemAdapter {
  public:
   DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling,
-             const pfc::client::ConnectOptions& connect, double chunk_seconds)
-      : p_(participant), lmp_(lmp), script_(script), case_file_(connect.case_file), coupling_(coupling) {
+             const pfc::client::ConnectOptions& connect, double chunk_seconds, const std::string& timings_file)
+      : p_(participant),
+        lmp_(lmp),
+        script_(script),
+        case_file_(connect.case_file),
+        coupling_(coupling),
+        timings_file_(timings_file) {
     // A chunk of DEM steps takes about this long between two heartbeats: well
     // inside the coupler's silence timeout (heartbeat() sends at most every timeout/4).
     chunk_seconds_ = chunk_seconds > 0
@@ -192,28 +199,44 @@ class DemAdapter {
     pfc::client::Window w;
     const auto started = Clock::now();
     for (;;) {
+      // Every piece of the window is timed (steady_clock, ~20 ns a reading) for
+      // the timings file: LIGGGHTS, our own work, the client calls.
+      WindowTimings t;
+      const auto wait_started = Clock::now();
       try {
         if (!p_.next_window(w)) break;
       } catch (const UserError&) {
         exit_report().coupler_stopped = true;  // the coupler stopped the run (its message says why)
         throw;
       }
+      t.started = Clock::now();
+      t.seconds_client_wait = std::chrono::duration<double>(t.started - wait_started).count();
+      t.window = w.index;
+      t.time = w.time;
       exit_report().activity = fmt::format("in window {} (t = {:.9g} s)", w.index, w.time);
       auto t0 = Clock::now();
       apply_received(w);
-      exchange_seconds_ += seconds_since(t0);
-      run_substeps(w.substeps);
+      t.seconds_adapter += seconds_since(t0);
+      run_substeps(w.substeps, t);
       t0 = Clock::now();
-      send_state(w);
-      exchange_seconds_ += seconds_since(t0);
+      gather_state(w);
+      t.seconds_adapter += seconds_since(t0);
+      t0 = Clock::now();
+      p_.write(kState, pfc::protocol::ElementType::f64,
+               {sent_tags_.size(), static_cast<std::uint64_t>(kStateColumns)}, state_.data());
       p_.finish_window();
+      t.finished = Clock::now();
+      t.seconds_client_send += std::chrono::duration<double>(t.finished - t0).count();
+      t.particles = sent_tags_.size();
+      timings_file_.write(t);
+      adapter_seconds_ += t.seconds_adapter;
       ++windows_;
     }
     std::printf("pfc-liggghts '%s': %llu windows, %lld DEM steps, %zu particles at the end (max tag %d); "
                 "%.3f s in all: %.3f s in LIGGGHTS runs (%llu of them), %.3f s applying and gathering particle data\n",
                 p_.name().c_str(), static_cast<unsigned long long>(windows_), steps_, sent_tags_.size(),
                 lmp_.max_tag(), seconds_since(started), run_seconds_, static_cast<unsigned long long>(runs_),
-                exchange_seconds_);
+                adapter_seconds_);
   }
 
  private:
@@ -286,7 +309,7 @@ class DemAdapter {
   }
 
   // The window's DEM steps, in chunks short enough for a heartbeat in between.
-  void run_substeps(int substeps) {
+  void run_substeps(int substeps, WindowTimings& t) {
     long long left = substeps;
     if (chunk_ <= 0) chunk_ = std::min<long long>(substeps, 10);  // the first chunk measures the speed
     while (left > 0) {
@@ -295,16 +318,22 @@ class DemAdapter {
       lmp_.run(n);
       const double seconds = seconds_since(t0);
       run_seconds_ += seconds;
+      t.seconds_liggghts += seconds;
+      t.dem_steps += n;
       ++runs_;
       steps_ += n;
       left -= n;
+      const auto beat = Clock::now();
       p_.heartbeat();
+      t.seconds_client_send += seconds_since(beat);
       const double per_step = std::max(seconds / static_cast<double>(n), 1e-9);
       chunk_ = std::clamp<long long>(static_cast<long long>(chunk_seconds_ / per_step), 1, substeps);
     }
   }
 
-  void send_state(const pfc::client::Window& w) {
+  // Fills state_ and sent_tags_ with the particle_state to send: every particle
+  // by increasing tag, checked for NaN/Inf.
+  void gather_state(const pfc::client::Window& w) {
     lmp_.gather("x", "vector-atom", x_);
     lmp_.gather("v", "vector-atom", v_);
     lmp_.gather("radius", "scalar-atom", radius_);
@@ -335,8 +364,6 @@ class DemAdapter {
                   static_cast<unsigned long long>(w.index), w.time + w.length, sent_tags_.size(), max_tag);
       std::fflush(stdout);
     }
-    p_.write(kState, pfc::protocol::ElementType::f64, {sent_tags_.size(), static_cast<std::uint64_t>(kStateColumns)},
-             state_.data());
   }
 
   Participant& p_;
@@ -344,6 +371,7 @@ class DemAdapter {
   std::string script_;
   std::string case_file_;
   Coupling coupling_;
+  pfc::dem::WindowTimingsFile timings_file_;
   double chunk_seconds_ = 1;
   long long chunk_ = 0;
   std::vector<int> sent_tags_;  // tag of each row of the last particle_state sent
@@ -352,7 +380,7 @@ class DemAdapter {
   std::uint64_t applied_forces_ = pfc::protocol::kNoSyncPoint, applied_implicit_ = pfc::protocol::kNoSyncPoint;
   std::uint64_t windows_ = 0, runs_ = 0;
   long long steps_ = 0;
-  double run_seconds_ = 0, exchange_seconds_ = 0;
+  double run_seconds_ = 0, adapter_seconds_ = 0;
 };
 
 }  // namespace
@@ -375,6 +403,7 @@ int main(int argc, char** argv) {
       "pfc-liggghts: the DEM participant of a pfc run; drives your LIGGGHTS input script and exchanges particle "
       "data by tag (docs/dem-adapter.md)"};
   std::string script, coupling_name = "explicit", log_file = "log.liggghts", screen = "screen.liggghts";
+  std::string timings_file = "pfc-liggghts-timings.csv";
   bool check_only = false;
   double chunk_seconds = 0;
   app.add_option("--script", script, "LIGGGHTS input script (relative to the working directory)")->required();
@@ -389,6 +418,9 @@ int main(int argc, char** argv) {
   app.add_option("--chunk-seconds", chunk_seconds,
                  "wall time of one LIGGGHTS run between two heartbeats (default: the case's transport.timeout / 8, "
                  "at most 5 s); a window's DEM steps run in as many chunks as needed");
+  app.add_option("--timings", timings_file,
+                 "CSV of where each window's wall time went: LIGGGHTS runs, this adapter, the pfc client calls "
+                 "(default pfc-liggghts-timings.csv in the working directory; none: no file)");
   app.add_flag("--check", check_only,
                "only check the script and run it up to the first coupling window, without connecting to a coupler");
   CLI11_PARSE(app, argc, argv);
@@ -429,7 +461,8 @@ int main(int argc, char** argv) {
     // 3. Connect, check the timestep against the window, couple.
     report.activity = "while connecting";
     report.participant = std::make_unique<Participant>(kRole, report.offers, report.needs, *report.connect);
-    DemAdapter adapter(*report.participant, lmp, script, coupling, *report.connect, chunk_seconds);
+    DemAdapter adapter(*report.participant, lmp, script, coupling, *report.connect, chunk_seconds,
+                       timings_file == "none" ? std::string() : timings_file);
     adapter.check_timestep();
     adapter.run();
     g_liggghts_running = false;

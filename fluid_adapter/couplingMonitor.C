@@ -5,6 +5,11 @@
 #include "pfc/core/user_error.hpp"
 
 namespace pfc::fluid {
+namespace {
+double clock_seconds(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+}  // namespace
 
 CouplingMonitor::CouplingMonitor(const std::string& path) {
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
@@ -13,7 +18,9 @@ CouplingMonitor::CouplingMonitor(const std::string& path) {
   std::fprintf(file_,
                "time,window,particles,outside,particle_volume,deposited_volume,moved_volume,max_solid_fraction,"
                "pressure_drop,drag_x,drag_y,drag_z,fluid_source_x,fluid_source_y,fluid_source_z,"
-               "newton_relative_error,p_initial_residual,seconds_fluid,seconds_locate,seconds_forces\n");
+               "newton_relative_error,p_initial_residual,seconds_fluid,seconds_locate,seconds_forces,"
+               "seconds_openfoam,seconds_coupling_models,seconds_client_wait,seconds_client_send,clock_window_start,"
+               "clock_window_end\n");
 }
 
 CouplingMonitor::~CouplingMonitor() {
@@ -21,12 +28,16 @@ CouplingMonitor::~CouplingMonitor() {
 }
 
 void CouplingMonitor::write(double time, unsigned long window, const CouplingReport& r, double pressure_drop,
-                            double pressure_residual, double seconds_fluid) {
-  std::fprintf(file_, "%.9g,%lu,%zu,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3e,%.3e,%.6g,%.6g,%.6g\n",
+                            double pressure_residual, double seconds_fluid, const WindowTimings& t) {
+  std::fprintf(file_,
+               "%.9g,%lu,%zu,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3e,%.3e,%.6g,%.6g,%.6g,"
+               "%.6e,%.6e,%.6e,%.6e,%.9f,%.9f\n",
                time, window, r.particles, r.outside, r.particle_volume, r.deposited_volume, r.moved_volume,
                r.max_solid_fraction, pressure_drop, r.drag_sum.x(), r.drag_sum.y(), r.drag_sum.z(),
                r.fluid_source_sum.x(), r.fluid_source_sum.y(), r.fluid_source_sum.z(), r.newton_relative_error,
-               pressure_residual, seconds_fluid, r.seconds_locate, r.seconds_forces);
+               pressure_residual, seconds_fluid, r.seconds_locate, r.seconds_forces, t.seconds_openfoam,
+               t.seconds_coupling_models, t.seconds_client_wait, t.seconds_client_send, clock_seconds(t.started),
+               clock_seconds(t.finished));
   std::fflush(file_);
 }
 

@@ -2,6 +2,9 @@
 // Per-window monitors of the fluid adapter, as CSV for plots and checks:
 // postProcessing/pfc/monitors.csv (time, particles, outside, volumes, pressure
 // drop, drag sums, Newton's-third-law error, pressure residual, timings).
+// The columns are read by name (tests, check scripts, benchmarks): new ones go at
+// the end.
+#include <chrono>
 #include <cstdio>
 #include <string>
 
@@ -9,12 +12,24 @@
 
 namespace pfc::fluid {
 
+// Where the wall time of one window went, for benchmarks/bench_fluidized_bed. The
+// clock readings are std::chrono::steady_clock (CLOCK_MONOTONIC on Linux), shared
+// by all processes of one machine, so the fluid's windows and the DEM's
+// (pfc-liggghts' timings file) lie on one time line.
+struct WindowTimings {
+  double seconds_openfoam = 0;         // PIMPLE loop (UEqn, pEqn), time step, writing time folders
+  double seconds_coupling_models = 0;  // particle location, void fraction, drag, forces, checks, pressure drop
+  double seconds_client_wait = 0;      // in the next_window() that started this window (the others at work + exchange)
+  double seconds_client_send = 0;      // write(), heartbeat(), finish_window()
+  std::chrono::steady_clock::time_point started, finished;  // next_window() returned / finish_window() returned
+};
+
 class CouplingMonitor {
  public:
   explicit CouplingMonitor(const std::string& path);
   ~CouplingMonitor();
   void write(double time, unsigned long window, const CouplingReport& r, double pressure_drop,
-             double pressure_residual, double seconds_fluid);
+             double pressure_residual, double seconds_fluid, const WindowTimings& timings);
 
  private:
   std::FILE* file_ = nullptr;

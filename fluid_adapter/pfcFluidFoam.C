@@ -128,9 +128,24 @@ int main(int argc, char *argv[])
         pfc::client::Window w;
         scalar pressureResidual = 0;
 
-        while (participant->next_window(w))
+        // Where each window's wall time goes (monitors.csv, WindowTimings):
+        // steady_clock readings around OpenFOAM, our coupling models and the
+        // pfc client calls; a reading costs ~20 ns.
+        using Clock = std::chrono::steady_clock;
+        const auto secondsSince = [](Clock::time_point t0)
         {
+            return std::chrono::duration<double>(Clock::now() - t0).count();
+        };
+        for (;;)
+        {
+            pfc::fluid::WindowTimings timings;
+            const auto waitStarted = Clock::now();
+            if (!participant->next_window(w)) break;
+            timings.started = Clock::now();
+            timings.seconds_client_wait = std::chrono::duration<double>(timings.started - waitStarted).count();
+
             pfc::fluid::CouplingReport report;
+            auto t0 = Clock::now();
             // Particles of this window (none before the DEM's first answer).
             if (participant->has("particle_state"))
             {
@@ -146,18 +161,24 @@ int main(int argc, char *argv[])
                                                      "particle_state at sync point {}: {}", w.index, bad));
                 coupling.set_particles(state.f64(), n);
             }
+            timings.seconds_coupling_models += secondsSince(t0);
 
-            const auto t0 = std::chrono::steady_clock::now();
+            const auto fluidStarted = Clock::now();
             for (int s = 0; s < w.substeps; ++s)
             {
+                t0 = Clock::now();
                 ++runTime;
+                timings.seconds_openfoam += secondsSince(t0);
+                t0 = Clock::now();
                 if (s == 0)
                 {
                     coupling.update_void_fraction(voidfraction, report);
                     voidfractionf = fvc::interpolate(voidfraction);
                 }
                 coupling.update_drag(U, voidfraction, Ksl, KslUp);
+                timings.seconds_coupling_models += secondsSince(t0);
 
+                t0 = Clock::now();
                 while (pimple.loop())
                 {
                     #include "UEqn.H"
@@ -167,11 +188,14 @@ int main(int argc, char *argv[])
                     }
                 }
                 runTime.write();
+                timings.seconds_openfoam += secondsSince(t0);
+                t0 = Clock::now();
                 participant->heartbeat();
+                timings.seconds_client_send += secondsSince(t0);
             }
-            const double secondsFluid =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const double secondsFluid = secondsSince(fluidStarted);
 
+            t0 = Clock::now();
             if (report.outside > 0)
             {
                 const std::string text = fmt::format("{} of {} particles lie outside the fluid mesh at sync point {} "
@@ -188,16 +212,21 @@ int main(int argc, char *argv[])
             if (!bad.empty())
                 throw pfc::UserError(fmt::format("participant 'fluid' computed a non-finite value in field "
                                                  "particle_forces at sync point {}: {}", w.index, bad));
+            double drop = 0;
+            if (dropPatches.size() == 2)
+                drop = rhoFluid.value()*(patchMean(p, dropPatches[0]) - patchMean(p, dropPatches[1]));
+            timings.seconds_coupling_models += secondsSince(t0);
+
+            t0 = Clock::now();
             participant->write("particle_forces", pfc::protocol::ElementType::f64, {ps.size(), 3}, forces.data());
             if (implicitDrag)
                 participant->write("particle_drag_implicit", pfc::protocol::ElementType::f64, {ps.size(), 4},
                                    implicitColumns.data());
-
-            double drop = 0;
-            if (dropPatches.size() == 2)
-                drop = rhoFluid.value()*(patchMean(p, dropPatches[0]) - patchMean(p, dropPatches[1]));
-            monitor.write(runTime.value(), w.index, report, drop, pressureResidual, secondsFluid);
             participant->finish_window();
+            timings.finished = Clock::now();
+            timings.seconds_client_send += std::chrono::duration<double>(timings.finished - t0).count();
+            // After the ack, so that writing the monitors overlaps the next participant's work.
+            monitor.write(runTime.value(), w.index, report, drop, pressureResidual, secondsFluid, timings);
         }
         runTime.writeNow();
         Info<< "End\n" << endl;
