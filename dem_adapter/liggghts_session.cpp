@@ -78,6 +78,20 @@ void Liggghts::run(long long steps) {
   as_lammps(lmp_)->input->one(command.c_str());
 }
 
+void Liggghts::delete_particles(const std::vector<int>& tags) {
+  if (tags.empty()) return;
+  auto* lmp = as_lammps(lmp_);
+  // LAMMPS input lines are limited in length: the ids go in groups of 200.
+  constexpr std::size_t kIdsPerLine = 200;
+  for (std::size_t first = 0; first < tags.size(); first += kIdsPerLine) {
+    std::string line = "group pfc_removed id";
+    for (std::size_t i = first; i < std::min(tags.size(), first + kIdsPerLine); ++i) line += fmt::format(" {}", tags[i]);
+    lmp->input->one(line.c_str());
+  }
+  lmp->input->one("delete_atoms group pfc_removed compress no");
+  lmp->input->one("group pfc_removed delete");
+}
+
 void Liggghts::gather(const char* name, const char* type, TagArray& out) {
   out.resize(max_tag());
   void* table = out.table();

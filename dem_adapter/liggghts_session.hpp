@@ -69,6 +69,10 @@ class Liggghts {
   // have max_tag() rows.
   void scatter(const char* name, const char* type, TagArray& in);
 
+  // Deletes the particles with these tags (`group ... id` + `delete_atoms group
+  // ... compress no`: the other particles keep their tags). Unknown tags are skipped.
+  void delete_particles(const std::vector<int>& tags);
+
 
  private:
   LiggghtsOptions options_;

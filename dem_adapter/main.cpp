@@ -39,6 +39,7 @@ constexpr const char* kRole = "dem";
 constexpr const char* kState = "particle_state";
 constexpr const char* kForces = "particle_forces";
 constexpr const char* kImplicit = "particle_drag_implicit";
+constexpr const char* kRemovals = "particle_removals";
 constexpr int kStateColumns = 8;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -156,13 +157,15 @@ const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
 class DemAdapter {
  public:
   DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling,
-             const pfc::client::ConnectOptions& connect, double chunk_seconds, const std::string& timings_file)
+             bool remove_outside, const pfc::client::ConnectOptions& connect, double chunk_seconds,
+             const std::string& timings_file)
       : p_(participant),
         lmp_(lmp),
         script_(script),
         case_file_(connect.case_file),
         coupling_(coupling),
-        timings_file_(timings_file) {
+        timings_file_(timings_file),
+        remove_outside_(remove_outside) {
     // A chunk of DEM steps takes about this long between two heartbeats: well
     // inside the coupler's silence timeout (heartbeat() sends at most every timeout/4).
     chunk_seconds_ = chunk_seconds > 0
@@ -306,6 +309,41 @@ class DemAdapter {
         applied_implicit_ = view.header->sync_point;
       }
     }
+    if (remove_outside_ && p_.has(kRemovals)) {
+      const auto view = p_.read(kRemovals);
+      if (view.header->sync_point != applied_removals_) {
+        remove_particles(view, w);
+        applied_removals_ = view.header->sync_point;
+      }
+    }
+  }
+
+  // The particles the fluid found outside its mesh (outsideParticles remove):
+  // deleted before the window's steps, so the next particle_state has them no more.
+  void remove_particles(const pfc::client::FieldView& view, const pfc::client::Window& w) {
+    const auto& h = *view.header;
+    if (h.element_type != pfc::protocol::ElementType::f64 || h.rank != 1)
+      throw UserError(fmt::format("participant '{}': field {} received at sync point {} is not f64 [M] (particle "
+                                  "tags, protocols/fields.md)",
+                                  p_.name(), kRemovals, w.index));
+    std::vector<int> tags;
+    const int max_tag = lmp_.max_tag();
+    for (std::uint64_t i = 0; i < h.shape[0]; ++i) {
+      const double t = view.f64()[i];
+      if (!(std::isfinite(t) && t >= 1 && t == std::floor(t)))
+        throw UserError(fmt::format("participant '{}': field {} received at sync point {} holds {} in row {}, not a "
+                                    "particle tag",
+                                    p_.name(), kRemovals, w.index, t, i));
+      if (t <= max_tag) tags.push_back(static_cast<int>(t));
+    }
+    if (tags.empty()) return;
+    lmp_.delete_particles(tags);
+    removed_ += tags.size();
+    std::printf("pfc-liggghts '%s': window %llu (t = %.9g s): removed %zu particle(s) outside the fluid mesh "
+                "(%llu so far), %lld left\n",
+                p_.name().c_str(), static_cast<unsigned long long>(w.index), w.time, tags.size(),
+                static_cast<unsigned long long>(removed_), lmp_.natoms());
+    std::fflush(stdout);
   }
 
   // The window's DEM steps, in chunks short enough for a heartbeat in between.
@@ -372,12 +410,15 @@ class DemAdapter {
   std::string case_file_;
   Coupling coupling_;
   pfc::dem::WindowTimingsFile timings_file_;
+  bool remove_outside_ = false;  // --remove-outside: needs particle_removals
+  std::uint64_t removed_ = 0;
   double chunk_seconds_ = 1;
   long long chunk_ = 0;
   std::vector<int> sent_tags_;  // tag of each row of the last particle_state sent
   std::vector<double> state_;
   TagArray x_{3}, v_{3}, radius_{1}, force_{3}, ksl_{1}, uf_{3};
-  std::uint64_t applied_forces_ = pfc::protocol::kNoSyncPoint, applied_implicit_ = pfc::protocol::kNoSyncPoint;
+  std::uint64_t applied_forces_ = pfc::protocol::kNoSyncPoint, applied_implicit_ = pfc::protocol::kNoSyncPoint,
+                applied_removals_ = pfc::protocol::kNoSyncPoint;
   std::uint64_t windows_ = 0, runs_ = 0;
   long long steps_ = 0;
   double run_seconds_ = 0, adapter_seconds_ = 0;
@@ -405,6 +446,7 @@ int main(int argc, char** argv) {
   std::string script, coupling_name = "explicit", log_file = "log.liggghts", screen = "screen.liggghts";
   std::string timings_file = "pfc-liggghts-timings.csv";
   bool check_only = false;
+  bool remove_outside = false;
   double chunk_seconds = 0;
   app.add_option("--script", script, "LIGGGHTS input script (relative to the working directory)")->required();
   app.add_option("--coupling", coupling_name,
@@ -421,6 +463,10 @@ int main(int argc, char** argv) {
   app.add_option("--timings", timings_file,
                  "CSV of where each window's wall time went: LIGGGHTS runs, this adapter, the pfc client calls "
                  "(default pfc-liggghts-timings.csv in the working directory; none: no file)");
+  app.add_flag("--remove-outside", remove_outside,
+               "delete the particles the fluid reports outside its mesh (field particle_removals, sent by "
+               "pfcFluidFoam with outsideParticles remove in constant/couplingProperties); list the field in this "
+               "participant's needs and the fluid's offers in the case file");
   app.add_flag("--check", check_only,
                "only check the script and run it up to the first coupling window, without connecting to a coupler");
   CLI11_PARSE(app, argc, argv);
@@ -433,6 +479,7 @@ int main(int argc, char** argv) {
   report.offers = {kState};
   report.needs = {kForces};
   if (coupling == Coupling::implicit_drag) report.needs.push_back(kImplicit);
+  if (remove_outside) report.needs.push_back(kRemovals);
   report.log_file = log_file;
   report.screen_file = screen;
   try {
@@ -461,7 +508,7 @@ int main(int argc, char** argv) {
     // 3. Connect, check the timestep against the window, couple.
     report.activity = "while connecting";
     report.participant = std::make_unique<Participant>(kRole, report.offers, report.needs, *report.connect);
-    DemAdapter adapter(*report.participant, lmp, script, coupling, *report.connect, chunk_seconds,
+    DemAdapter adapter(*report.participant, lmp, script, coupling, remove_outside, *report.connect, chunk_seconds,
                        timings_file == "none" ? std::string() : timings_file);
     adapter.check_timestep();
     adapter.run();

@@ -39,6 +39,13 @@ ParticleCoupling::ParticleCoupling(const Foam::fvMesh& mesh, const Foam::diction
 
 ParticleCoupling::~ParticleCoupling() = default;
 
+std::vector<double> ParticleCoupling::outside_tags() const {
+  std::vector<double> tags;
+  for (std::size_t i = 0; i < cell_.size(); ++i)
+    if (cell_[i] < 0) tags.push_back(particles_.tag[i]);
+  return tags;
+}
+
 void ParticleCoupling::set_particles(const double* state, std::size_t n) {
   particles_.tag.resize(n);
   particles_.x.resize(n);

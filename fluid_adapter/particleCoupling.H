@@ -68,6 +68,10 @@ class ParticleCoupling {
                       const Foam::volVectorField& KvCell, std::vector<double>& forces, std::vector<double>* implicit,
                       CouplingReport& report);
 
+  // Tags of this window's particles whose centre lies in no cell (for
+  // outsideParticles remove: the DEM deletes them), in row order.
+  std::vector<double> outside_tags() const;
+
   const std::string& drag_law_name() const { return drag_law_name_; }
   const std::string& void_fraction_model_name() const { return void_fraction_name_; }
 

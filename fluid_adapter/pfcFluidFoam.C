@@ -7,8 +7,11 @@ couples to the DEM through the pfc coupler:
   receives  particle_state  [N, 8]  (tag, x, v, radius)
   sends     particle_forces [N, 3]  (drag + pressure gradient, or pressure
             gradient only with particle_drag_implicit [N, 4] = Ksl, uf)
+            particle_removals [M] (tags of particles outside the mesh, with
+            outsideParticles remove)
 Configuration: constant/couplingProperties (dragLaw, voidFractionModel,
-solidFractionMax, coupling explicit|implicit, outsideParticles, pressureDropPatches).
+solidFractionMax, coupling explicit|implicit, outsideParticles warn|ignore|remove|stop,
+pressureDropPatches).
 Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic), Ksl.
 \*---------------------------------------------------------------------------*/
 
@@ -98,15 +101,19 @@ int main(int argc, char *argv[])
         if (couplingMode != "explicit" && couplingMode != "implicit")
             throw pfc::UserError(fmt::format("{}: coupling '{}' is unknown; use explicit or implicit",
                                              couplingProperties.objectPath().c_str(), couplingMode.c_str()));
-        if (outsidePolicy != "warn" && outsidePolicy != "ignore" && outsidePolicy != "stop")
-            throw pfc::UserError(fmt::format("{}: outsideParticles '{}' is unknown; use warn, ignore or stop",
+        if (outsidePolicy != "warn" && outsidePolicy != "ignore" && outsidePolicy != "stop" && outsidePolicy != "remove")
+            throw pfc::UserError(fmt::format("{}: outsideParticles '{}' is unknown; use warn, ignore, remove or stop",
                                              couplingProperties.objectPath().c_str(), outsidePolicy.c_str()));
         const bool implicitDrag = couplingMode == "implicit";
+        // remove: the fluid tells the DEM which particles left the mesh (field
+        // particle_removals, protocols/fields.md); the DEM deletes them.
+        const bool removeOutside = outsidePolicy == "remove";
         const Foam::wordList dropPatches =
             couplingProperties.getOrDefault<Foam::wordList>("pressureDropPatches", Foam::wordList());
 
         std::vector<std::string> offers{"particle_forces"};
         if (implicitDrag) offers.push_back("particle_drag_implicit");
+        if (removeOutside) offers.push_back("particle_removals");
         participant = std::make_unique<pfc::client::Participant>
         (
             "fluid", offers, std::vector<std::string>{"particle_state"}
@@ -204,6 +211,7 @@ int main(int argc, char *argv[])
                 if (outsidePolicy == "stop")
                     throw pfc::UserError(text + " (outsideParticles stop in constant/couplingProperties)");
                 if (outsidePolicy == "warn") Warning<< text.c_str() << endl;
+                if (removeOutside) Info<< "pfcFluidFoam: " << text.c_str() << "; the DEM removes them" << endl;
             }
 
             const auto& ps = coupling.particles();
@@ -222,6 +230,11 @@ int main(int argc, char *argv[])
             if (implicitDrag)
                 participant->write("particle_drag_implicit", pfc::protocol::ElementType::f64, {ps.size(), 4},
                                    implicitColumns.data());
+            if (removeOutside)
+            {
+                const std::vector<double> gone = coupling.outside_tags();
+                participant->write("particle_removals", pfc::protocol::ElementType::f64, {gone.size()}, gone.data());
+            }
             participant->finish_window();
             timings.finished = Clock::now();
             timings.seconds_client_send += std::chrono::duration<double>(timings.finished - t0).count();

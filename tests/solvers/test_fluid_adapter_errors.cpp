@@ -62,6 +62,41 @@ TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreReportedAndStopTheRunWhenAske
   EXPECT_NE(r.output.find("outsideParticles stop"), std::string::npos) << r.output;
 }
 
+// outsideParticles remove: the fluid sends the tags of the particles outside its mesh
+// (particle_removals), pfc-liggghts --remove-outside deletes them; the run goes on
+// with the others.
+TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreRemovedWhenAsked) {
+  const auto dir = copy_case("settling_sphere", "outside-remove");
+  edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.01 0 0.06 0 0.01");
+  // Particle 1 settles inside the mesh, particle 2 starts 8 mm above its top.
+  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005 units box)",
+       "create_atoms 1 single 0.005 0.04 0.005 units box\ncreate_atoms 1 single 0.005 0.058 0.005 units box");
+  edit(dir / "dem/in.liggghts", R"(set\s+atom 1 diameter)", "set atom * diameter");
+  edit(dir / "fluid/constant/couplingProperties", R"(outsideParticles\s+\w+;)", "outsideParticles remove;");
+  edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: 0.01");
+  edit(dir / "case.yaml", R"(offers: \[particle_forces\])", "offers: [particle_forces, particle_removals]");
+  edit(dir / "case.yaml", R"(needs: \[particle_forces\])", "needs: [particle_forces, particle_removals]");
+  edit(dir / "case.yaml", R"(args: \[--script, in.liggghts\])", "args: [--script, in.liggghts, --remove-outside]");
+  const auto r = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string dem = pfc::test::read_file(dir / "run/logs/dem.log");
+  EXPECT_NE(dem.find("removed 1 particle(s) outside the fluid mesh (1 so far), 1 left"), std::string::npos) << dem;
+  EXPECT_NE(dem.find("1 particles at the end"), std::string::npos) << dem;
+  // time,window,particles,outside,...: window 0 saw both, one outside; window 2 only the inner one.
+  const std::string monitors = pfc::test::read_file(dir / "fluid/postProcessing/pfc/monitors.csv");
+  EXPECT_NE(monitors.find("\n0.001,0,2,1,"), std::string::npos) << monitors.substr(0, 600);
+  EXPECT_NE(monitors.find("\n0.003,2,1,0,"), std::string::npos) << monitors.substr(0, 800);
+}
+
+// Removal needs the field in the case file; without it the handshake names the difference.
+TEST(FluidAdapterErrors, RemovingOutsideParticlesWithoutTheFieldInTheCaseFileIsRefused) {
+  const auto dir = copy_case("settling_sphere", "outside-remove-nofield");
+  edit(dir / "fluid/constant/couplingProperties", R"(outsideParticles\s+\w+;)", "outsideParticles remove;");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("particle_removals"), std::string::npos) << r.output;
+}
+
 TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreCountedInTheMonitorsWhenWarned) {
   const auto dir = copy_case("settling_sphere", "outside-warn");
   edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.01 0 0.06 0 0.01");
