@@ -567,7 +567,7 @@ class TimingHub final : public pfc::transport::HubTransport {
 // `serve`: the coupler as the first application of the MPMD job.
 int serve_main(const std::string& case_file) {
   const pfc::CaseConfig config = pfc::load_case(case_file);
-  pfc::transport::HubOptions hub_options{config.transport, names_of(config), config.directory};
+  pfc::transport::HubOptions hub_options{config.transport, names_of(config), config.directory, config.trace.enabled};
   auto hub = pfc::transport::find_transport(config.transport.type).make_hub(hub_options);
   auto trace = open_trace(config);
   TimingHub timed(*hub);
@@ -641,7 +641,7 @@ Results run_pfc(const RunSpec& spec, const Plan& plan, bool trace, const std::st
     run_checked(cmd, dir + "/mpi-" + tag + ".log", "the MPI run (" + tag + ")");
   } else {
     // As `pfc run` does for zmq: the coupler here, the participants as children.
-    pfc::transport::HubOptions hub_options{config.transport, names_of(config), dir};
+    pfc::transport::HubOptions hub_options{config.transport, names_of(config), dir, config.trace.enabled};
     auto hub = pfc::transport::find_transport(config.transport.type).make_hub(hub_options);
     auto tracer = open_trace(config);
     pfc::coupler::ChildProcesses children;

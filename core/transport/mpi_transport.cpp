@@ -1,18 +1,23 @@
 // MPI transport: every program of the run is one application of a single MPMD
 // `mpirun` (the coupler first). MPI_COMM_WORLD is split by MPI_APPNUM and the
 // coupler holds one intercommunicator per participant (participant i is
-// application i+1, in case-file order). Frames are MPI messages of one tag, so
-// MPI's non-overtaking rule keeps them in order per connection.
+// application i+1, in case-file order). Participants send their data straight
+// to each other over a duplicate of MPI_COMM_WORLD (direct data paths). Frames
+// are MPI messages of one tag, so MPI's non-overtaking rule keeps them in order
+// per connection.
 #include <fmt/format.h>
 #include <mpi.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <list>
 #include <vector>
 
 #include "pfc/core/assert.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/codec.hpp"
+#include "pfc/transport/buffer_pool.hpp"
+#include "pfc/transport/message_assembler.hpp"
 #include "pfc/transport/transport_registry.hpp"
 #include "pfc/transport/wait.hpp"
 
@@ -56,176 +61,340 @@ int my_appnum() {
   return *appnum;
 }
 
-// World rank of the first process of each application, gathered over all processes.
-std::vector<int> application_leaders(int& my_app, MPI_Comm& local) {
-  my_app = my_appnum();
+// Who is where in the MPMD job, gathered over all processes (collective: the
+// coupler and every participant build it in the same order at start).
+struct JobLayout {
+  int my_app = 0;
+  MPI_Comm local = MPI_COMM_NULL;  // this application's processes
+  MPI_Comm data = MPI_COMM_NULL;   // a duplicate of MPI_COMM_WORLD for participant-to-participant data
+  std::vector<int> leaders;        // application -> world rank of its first process
+  std::vector<int> app_of_rank;    // world rank -> application
+};
+
+JobLayout job_layout() {
+  JobLayout j;
+  j.my_app = my_appnum();
   int world_rank = 0, world_size = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &world_rank);
   MPI_Comm_size(MPI_COMM_WORLD, &world_size);
-  std::vector<int> apps(world_size);
-  MPI_Allgather(&my_app, 1, MPI_INT, apps.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  MPI_Comm_split(MPI_COMM_WORLD, my_app, world_rank, &local);
+  j.app_of_rank.resize(world_size);
+  MPI_Allgather(&j.my_app, 1, MPI_INT, j.app_of_rank.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  MPI_Comm_split(MPI_COMM_WORLD, j.my_app, world_rank, &j.local);
+  MPI_Comm_dup(MPI_COMM_WORLD, &j.data);
   int max_app = 0;
-  for (int a : apps) max_app = std::max(max_app, a);
-  std::vector<int> leaders(max_app + 1, -1);
-  for (int r = world_size - 1; r >= 0; --r) leaders[apps[r]] = r;
-  return leaders;
+  for (int a : j.app_of_rank) max_app = std::max(max_app, a);
+  j.leaders.assign(max_app + 1, -1);
+  for (int r = world_size - 1; r >= 0; --r) j.leaders[j.app_of_rank[r]] = r;
+  return j;
 }
 
-bool probe(MPI_Comm comm, MPI_Message& message, int& bytes) {
+bool probe(MPI_Comm comm, MPI_Message& message, int& bytes, int* source = nullptr) {
   int flag = 0;
   MPI_Status status;
   MPI_Improbe(MPI_ANY_SOURCE, kFrameTag, comm, &flag, &message, &status);
   if (!flag) return false;
   MPI_Get_count(&status, MPI_BYTE, &bytes);
+  if (source) *source = status.MPI_SOURCE;
   return true;
 }
 
+// A frame's bytes: a pooled buffer for chunks (no fresh memory, no page faults),
+// an exact allocation for anything larger (not sent by pfc, but accepted).
+Frame receive_frame(MPI_Message& message, int bytes) {
+  if (static_cast<std::size_t>(bytes) <= kChunkBytes) {
+    std::shared_ptr<std::byte> buffer = chunk_pool().take();
+    MPI_Mrecv(buffer.get(), bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);
+    const std::byte* p = buffer.get();
+    return Frame(std::shared_ptr<const void>(buffer, p), p, static_cast<std::size_t>(bytes));
+  }
+  auto buffer = std::shared_ptr<std::byte[]>(new std::byte[bytes]);
+  MPI_Mrecv(buffer.get(), bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);
+  const std::byte* p = buffer.get();
+  return Frame(std::shared_ptr<const void>(buffer, p), p, static_cast<std::size_t>(bytes));
+}
+
+// Sends still under way, with the bytes they read from.
+class PendingSends {
+ public:
+  void add(MPI_Request request, std::shared_ptr<const void> owner, std::size_t bytes) {
+    pending_.push_back({request, std::move(owner), bytes});
+    bytes_ += bytes;
+  }
+  void progress() {
+    for (auto it = pending_.begin(); it != pending_.end();) {
+      int done = 0;
+      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
+      if (done) {
+        bytes_ -= it->bytes;
+        it = pending_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  bool empty() const { return pending_.empty(); }
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  struct Pending {
+    MPI_Request request;
+    std::shared_ptr<const void> owner;  // keeps the bytes alive until MPI is done with them
+    std::size_t bytes;
+  };
+  std::list<Pending> pending_;
+  std::size_t bytes_ = 0;
+};
+
 class MpiHub final : public HubTransport {
  public:
-  explicit MpiHub(const HubOptions& options) {
+  explicit MpiHub(const HubOptions& options) : wait_(options.trace ? kTracingWait : kLazyWait) {
     mpi_session();
-    int app = 0;
-    const auto leaders = application_leaders(app, local_);
+    job_ = job_layout();
     const int n = static_cast<int>(options.participants.size());
-    if (app != 0) throw UserError("transport mpi: the coupler must be the first application of the MPMD job");
-    if (static_cast<int>(leaders.size()) != n + 1)
+    if (job_.my_app != 0) throw UserError("transport mpi: the coupler must be the first application of the MPMD job");
+    if (static_cast<int>(job_.leaders.size()) != n + 1)
       throw UserError(fmt::format("transport mpi: the MPMD job has {} applications besides the coupler, the case has {} "
-                                  "participants; start it with `pfc run CASE`", leaders.size() - 1, n));
+                                  "participants; start it with `pfc run CASE`", job_.leaders.size() - 1, n));
     for (int i = 0; i < n; ++i) {
       MPI_Comm inter;
-      MPI_Intercomm_create(local_, 0, MPI_COMM_WORLD, leaders[i + 1], kConnectTagBase + i + 1, &inter);
+      MPI_Intercomm_create(job_.local, 0, MPI_COMM_WORLD, job_.leaders[i + 1], kConnectTagBase + i + 1, &inter);
       peers_.push_back(inter);
     }
   }
   ~MpiHub() override {
     flush(Milliseconds(5000));
     for (auto& c : peers_) MPI_Comm_free(&c);
-    MPI_Comm_free(&local_);
+    MPI_Comm_free(&job_.data);
+    MPI_Comm_free(&job_.local);
   }
 
   std::string endpoint() const override { return "mpi"; }
 
   void send(int participant, const Frame& frame) override {
-    progress();
-    pending_.push_back({MPI_REQUEST_NULL, frame});
-    MPI_Isend(frame.data(), static_cast<int>(frame.size()), MPI_BYTE, 0, kFrameTag, peers_.at(participant),
-              &pending_.back().request);
+    pending_.progress();
+    MPI_Request request;
+    MPI_Isend(frame.data(), static_cast<int>(frame.size()), MPI_BYTE, 0, kFrameTag, peers_.at(participant), &request);
+    pending_.add(request, frame.owner(), frame.size());
   }
 
+  // The coupler is off the data path: without a trace it polls lazily
+  // (kLazyWait) so that the participants exchanging data keep the cores; with
+  // one it takes the trace copies at once (a sender's consumers get the data
+  // once the coupler has its copy), yielding the core between polls.
   bool receive(Milliseconds timeout, int& participant, Frame& frame) override {
     MPI_Message message;
     int bytes = 0;
     const std::size_t n = peers_.size();
-    const bool got = wait_until(Clock::now() + timeout, [&] {
-      progress();
-      for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t i = (next_ + k) % n;  // round robin: no participant starves the others
-        if (probe(peers_[i], message, bytes)) {
-          participant = static_cast<int>(i);
-          next_ = (i + 1) % n;
-          return true;
-        }
-      }
-      return false;
-    });
+    const bool got = wait_until(
+        Clock::now() + timeout,
+        [&] {
+          pending_.progress();
+          for (std::size_t k = 0; k < n; ++k) {
+            const std::size_t i = (next_ + k) % n;  // round robin: no participant starves the others
+            if (probe(peers_[i], message, bytes)) {
+              participant = static_cast<int>(i);
+              next_ = (i + 1) % n;
+              return true;
+            }
+          }
+          return false;
+        },
+        wait_);
     if (!got) return false;
-    auto buffer = std::shared_ptr<std::byte[]>(new std::byte[bytes ? bytes : 1]);
-    MPI_Mrecv(buffer.get(), bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);
-    const std::byte* p = buffer.get();
-    frame = Frame(std::shared_ptr<const void>(buffer, p), p, static_cast<std::size_t>(bytes));
+    frame = receive_frame(message, bytes);
     return true;
   }
 
   void flush(Milliseconds timeout) override {
-    wait_until(Clock::now() + timeout, [&] {
-      progress();
-      return pending_.empty();
-    });
+    wait_until(
+        Clock::now() + timeout,
+        [&] {
+          pending_.progress();
+          return pending_.empty();
+        },
+        kLazyWait);
   }
 
  private:
-  struct Pending {
-    MPI_Request request;
-    Frame frame;  // keeps the bytes alive until MPI is done with them
-  };
-  void progress() {
-    for (auto it = pending_.begin(); it != pending_.end();) {
-      int done = 0;
-      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
-      it = done ? pending_.erase(it) : std::next(it);
-    }
-  }
-
-  MPI_Comm local_ = MPI_COMM_NULL;
+  static constexpr WaitPolicy kTracingWait{std::chrono::microseconds(0), std::chrono::microseconds(5000),
+                                          std::chrono::microseconds(5)};
+  WaitPolicy wait_;
+  JobLayout job_;
   std::vector<MPI_Comm> peers_;
-  std::list<Pending> pending_;
+  PendingSends pending_;
   std::size_t next_ = 0;
 };
 
+// A participant: an intercommunicator to the coupler, and the job's data
+// communicator (a duplicate of MPI_COMM_WORLD) to its peers' first processes.
 class MpiClient final : public ClientTransport {
  public:
-  explicit MpiClient(const ClientOptions&) {
+  explicit MpiClient(const ClientOptions& options) : name_(options.participant), assembler_({}) {
     mpi_session();
-    int app = 0;
-    const auto leaders = application_leaders(app, local_);
-    if (app == 0) throw UserError("transport mpi: a participant cannot be the first application (the coupler's)");
-    MPI_Intercomm_create(local_, 0, MPI_COMM_WORLD, leaders[0], kConnectTagBase + app, &coupler_);
+    job_ = job_layout();
+    if (job_.my_app == 0) throw UserError("transport mpi: a participant cannot be the first application (the coupler's)");
+    MPI_Intercomm_create(job_.local, 0, MPI_COMM_WORLD, job_.leaders[0], kConnectTagBase + job_.my_app, &coupler_);
+    participants_ = job_.leaders.size() - 1;
+    std::vector<std::uint16_t> senders;
+    for (std::size_t i = 0; i < participants_; ++i) senders.push_back(static_cast<std::uint16_t>(i));
+    senders.push_back(protocol::kCoupler);
+    assembler_ = MessageAssembler(senders);
   }
   ~MpiClient() override {
     MPI_Comm_free(&coupler_);
-    MPI_Comm_free(&local_);
+    MPI_Comm_free(&job_.data);
+    MPI_Comm_free(&job_.local);
+  }
+
+  std::string data_endpoint() const override { return {}; }
+
+  void connect_peers(std::uint16_t self, const std::vector<PeerAddress>& peers) override {
+    // Participant i is application i + 1: nothing to connect.
+    if (self + 1 != job_.my_app || peers.size() != participants_)
+      throw UserError(fmt::format("participant '{}': the coupler says it is participant {} of {}, but it runs as "
+                                  "application {} of an MPMD job with {} participants; start it with `pfc run CASE`",
+                                  name_, self, peers.size(), job_.my_app, participants_));
+    peers_connected_ = true;
   }
 
   void send(const protocol::Header& header, const void* payload) override {
+    std::vector<MPI_Request> requests;
+    std::vector<std::byte> head;
+    post(header, head, payload, coupler_, 0, requests);
+    wait_all(requests);
+  }
+
+  // A pending send of a process that is gone is lost, and mpirun stops the
+  // whole job when one process dies. So that whatever a consumer acts on (e.g.
+  // starts the window in which it dies) is in the coupler's hands, small trace
+  // copies go first, in frames below MPI's eager limit: they are complete as
+  // soon as they are in the coupler's shared-memory queue, with no wait for the
+  // coupler. Larger copies go at the same time as the data (a copy first would
+  // put the coupler's reading on the critical path), and this participant goes
+  // on only once the coupler has taken it, which it does at once while it
+  // traces (it polls actively).
+  void send_data(const protocol::Header& header, const void* payload, const std::vector<int>& consumers,
+                 bool copy_to_coupler) override {
+    std::vector<MPI_Request> requests;
+    std::vector<std::vector<std::byte>> heads(consumers.size() + 1);
+    if (copy_to_coupler) {
+      protocol::Header h = header;
+      h.receiver = protocol::kCoupler;
+      if (h.payload_bytes <= kEagerCopyBytes) send_in_eager_frames(h, payload);
+      else post(h, heads.back(), payload, coupler_, 0, requests);
+    }
+    for (std::size_t i = 0; i < consumers.size(); ++i) {
+      protocol::Header h = header;
+      h.receiver = static_cast<std::uint16_t>(consumers[i]);
+      post(h, heads[i], payload, job_.data, job_.leaders.at(consumers[i] + 1), requests);
+    }
+    wait_all(requests);
+  }
+
+  bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {
+    const auto deadline = Clock::now() + timeout;
+    Backoff backoff;
+    for (;;) {
+      MPI_Message message;
+      int bytes = 0, rank = 0;
+      // The peers' data first (a message's chunks come one after the other); the
+      // coupler, which sends rarely, when no data is coming in. Peers' data waits
+      // in MPI until the welcome was handled (connect_peers).
+      if (peers_connected_ && probe(job_.data, message, bytes, &rank)) {
+        const int source = job_.app_of_rank.at(rank) - 1;
+        PFC_ASSERT(source >= 0, "participant '{}': data from the coupler's rank {}", name_, rank);
+        if (take(static_cast<std::size_t>(source), message, bytes, sink, header)) return true;
+        backoff.progressed();
+        continue;
+      }
+      if (probe(coupler_, message, bytes)) {
+        if (take(participants_, message, bytes, sink, header)) return true;
+        backoff.progressed();
+        continue;
+      }
+      if (Clock::now() >= deadline) return false;
+      backoff.idle();
+    }
+  }
+
+ private:
+  bool take(std::size_t source, MPI_Message& message, int bytes, const PayloadSink& sink, protocol::Header& header) {
+    std::byte* to = nullptr;
+    try {
+      to = assembler_.place(source, static_cast<std::size_t>(bytes));
+    } catch (...) {
+      std::vector<std::byte> junk(static_cast<std::size_t>(std::max(bytes, 1)));
+      MPI_Mrecv(junk.data(), bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);
+      throw;
+    }
+    MPI_Mrecv(to, bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);  // straight into the sink
+    return assembler_.arrived(source, static_cast<std::size_t>(bytes), sink, header);
+  }
+
+  // The first frame of a message: the header, with the payload when it is at
+  // most kInlineBytes.
+  static void first_frame(const protocol::Header& header, const void* payload, std::vector<std::byte>& frame) {
+    const bool inline_payload = header.payload_bytes <= kInlineBytes;
+    frame.resize(protocol::kHeaderSize + (inline_payload ? header.payload_bytes : 0));
+    protocol::encode_header(header, frame.data());
+    if (inline_payload && header.payload_bytes)
+      std::memcpy(frame.data() + protocol::kHeaderSize, payload, header.payload_bytes);
+  }
+
+  // Posts the message to `rank` of `comm`: the first frame, then the chunks of a
+  // larger payload straight from `payload`. `head` holds the first frame until
+  // the requests are done.
+  static void post(const protocol::Header& header, std::vector<std::byte>& head, const void* payload, MPI_Comm comm,
+                   int rank, std::vector<MPI_Request>& requests) {
+    first_frame(header, payload, head);
+    requests.emplace_back();
+    MPI_Isend(head.data(), static_cast<int>(head.size()), MPI_BYTE, rank, kFrameTag, comm, &requests.back());
+    if (header.payload_bytes <= kInlineBytes) return;
+    const auto* bytes = static_cast<const std::byte*>(payload);
+    for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kChunkBytes) {
+      const int n = static_cast<int>(std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset));
+      requests.emplace_back();
+      MPI_Isend(const_cast<std::byte*>(bytes + offset), n, MPI_BYTE, rank, kFrameTag, comm, &requests.back());
+    }
+  }
+
+  // Open MPI's shared-memory eager limit is 4 KiB including its own header:
+  // frames of kEagerFrameBytes go eagerly. Copies up to kEagerCopyBytes are
+  // cut that fine (at most 17 frames).
+  static constexpr std::size_t kEagerFrameBytes = 4000;
+  static constexpr std::size_t kEagerCopyBytes = std::size_t{64} << 10;
+
+  void send_in_eager_frames(const protocol::Header& header, const void* payload) {
     std::byte head[protocol::kHeaderSize];
     protocol::encode_header(header, head);
     std::vector<MPI_Request> requests(1);
     MPI_Isend(head, protocol::kHeaderSize, MPI_BYTE, 0, kFrameTag, coupler_, &requests[0]);
     const auto* bytes = static_cast<const std::byte*>(payload);
-    for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kChunkBytes) {
-      const int n = static_cast<int>(std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset));
+    for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kEagerFrameBytes) {
+      const int n = static_cast<int>(std::min<std::uint64_t>(kEagerFrameBytes, header.payload_bytes - offset));
       requests.emplace_back();
       MPI_Isend(const_cast<std::byte*>(bytes + offset), n, MPI_BYTE, 0, kFrameTag, coupler_, &requests.back());
     }
-    // Sleep-polling rather than MPI_Waitall: Open MPI's blocking wait spins a core.
-    wait_until(Clock::time_point::max(), [&] {
+    wait_all(requests);
+  }
+
+  // Polling with a backoff rather than MPI_Waitall: Open MPI's blocking wait spins a core.
+  void wait_all(std::vector<MPI_Request>& requests) {
+    Backoff backoff;
+    for (;;) {
       int done = 0;
       MPI_Testall(static_cast<int>(requests.size()), requests.data(), &done, MPI_STATUSES_IGNORE);
-      return done != 0;
-    });
+      if (done) return;
+      backoff.idle();
+    }
   }
 
-  bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {
-    MPI_Message message;
-    int bytes = 0;
-    if (!wait_until(Clock::now() + timeout, [&] { return probe(coupler_, message, bytes); })) return false;
-    std::byte head[protocol::kHeaderSize];
-    if (bytes != static_cast<int>(protocol::kHeaderSize)) {
-      std::vector<std::byte> junk(static_cast<std::size_t>(std::max(bytes, 1)));
-      MPI_Mrecv(junk.data(), bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);
-      throw protocol::DecodeError(fmt::format("header frame of {} bytes, expected {}", bytes, protocol::kHeaderSize));
-    }
-    MPI_Mrecv(head, bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);
-    header = protocol::decode_header(head, sizeof head);
-    if (header.payload_bytes == 0) return true;
-    std::byte* out = sink(header);
-    for (std::uint64_t offset = 0; offset < header.payload_bytes;) {
-      if (!wait_until(Clock::now() + std::chrono::seconds(60), [&] { return probe(coupler_, message, bytes); }))
-        throw protocol::DecodeError(fmt::format("truncated message: payload stopped after {} of {} bytes", offset,
-                                                header.payload_bytes));
-      if (static_cast<std::uint64_t>(bytes) > header.payload_bytes - offset)
-        throw protocol::DecodeError("payload chunks longer than the header announced");
-      MPI_Mrecv(out + offset, bytes, MPI_BYTE, &message, MPI_STATUS_IGNORE);  // straight into the sink
-      offset += static_cast<std::uint64_t>(bytes);
-    }
-    protocol::verify_payload_checksum(header, protocol::checksum(out, header.payload_bytes));
-    return true;
-  }
-
- private:
-  MPI_Comm local_ = MPI_COMM_NULL;
+  std::string name_;
+  JobLayout job_;
   MPI_Comm coupler_ = MPI_COMM_NULL;
+  std::size_t participants_ = 0;  // the coupler's source index in assembler_
+  MessageAssembler assembler_;
+  bool peers_connected_ = false;
 };
 
 std::unique_ptr<HubTransport> make_hub(const HubOptions& options) { return std::make_unique<MpiHub>(options); }
@@ -236,7 +405,8 @@ std::unique_ptr<ClientTransport> make_client(const ClientOptions& options) {
 }  // namespace
 
 TransportFactory mpi_transport_factory() {
-  return {"mpi", "MPI: one MPMD mpirun job, an intercommunicator between the coupler and each participant",
+  return {"mpi", "MPI: one MPMD mpirun job, an intercommunicator between the coupler and each participant, "
+                 "participant-to-participant data over a duplicate of MPI_COMM_WORLD",
           &make_hub, &make_client};
 }
 

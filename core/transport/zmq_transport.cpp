@@ -1,18 +1,26 @@
 // ZeroMQ transport: the coupler binds one ROUTER socket; each participant
-// connects a DEALER whose routing id is its name. ipc:// on one host, tcp://
+// connects a DEALER whose routing id is its name. Each participant also binds a
+// ROUTER inbox for the data of its peers (direct data paths,
+// docs/architecture.md), who connect a DEALER to it. ipc:// on one host, tcp://
 // across hosts. Every frame is its own ZeroMQ message (ZeroMQ delivers a
-// multipart message only once all its parts arrived, which would stop the
-// coupler from forwarding chunks while the rest is in flight).
+// multipart message only once all its parts arrived, so the receiver could not
+// check and place chunks while the rest is in flight; measured 5-8x slower).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <malloc.h>
 #include <unistd.h>
 
 #include <filesystem>
+#include <cstring>
 #include <map>
+#include <memory>
 #include <zmq.hpp>
 
+#include "pfc/core/assert.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/codec.hpp"
+#include "pfc/transport/buffer_pool.hpp"
+#include "pfc/transport/message_assembler.hpp"
 #include "pfc/transport/transport_registry.hpp"
 
 namespace pfc::transport {
@@ -34,6 +42,20 @@ Frame frame_of(zmq::message_t&& message) {
   const std::size_t size = owner->size();
   return Frame(std::shared_ptr<const void>(owner, data), data, size);
 }
+
+// libzmq allocates every frame it receives. With glibc's default settings
+// blocks of 1 MiB go back to the kernel when freed and are page-faulted in again
+// for the next frame (256 faults per MiB, 22 % of the CPU time of a traced run,
+// docs/benchmarks.md). The coupler receives every trace copy that way, so its
+// process keeps that memory for reuse instead: blocks below 64 MiB come from the
+// heap and up to 512 MiB of free heap stay mapped. Set before the ZeroMQ context
+// starts its I/O thread (whose arena follows the same settings).
+struct KeepFrameMemory {
+  KeepFrameMemory() {
+    ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    ::mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  }
+};
 
 class ZmqHub final : public HubTransport {
  public:
@@ -71,6 +93,10 @@ class ZmqHub final : public HubTransport {
     socket_.send(shared_message(frame), zmq::send_flags::none);
   }
 
+  // Woken by each frame: the participants batch their acks (at most one batch
+  // per ms while busy), and a trace copy's chunks are taken as they come (a
+  // coupler polling every 0.5-1 ms would read a large copy one socket buffer
+  // per sleep).
   bool receive(Milliseconds timeout, int& participant, Frame& frame) override {
     const auto deadline = Clock::now() + timeout;
     for (;;) {
@@ -100,6 +126,7 @@ class ZmqHub final : public HubTransport {
   void flush(Milliseconds) override {}  // ZeroMQ's linger drains the queue at close
 
  private:
+  KeepFrameMemory keep_frame_memory_;  // first: before the context
   zmq::context_t context_;
   zmq::socket_t socket_;
   std::map<std::string, int> index_;
@@ -107,65 +134,227 @@ class ZmqHub final : public HubTransport {
   std::string endpoint_;
 };
 
+// Where this participant's inbox listens, next to the coupler's socket: the same
+// folder for ipc (one socket file per participant), the same host with a port
+// picked by the OS for tcp.
+std::string inbox_address(const std::string& coupler_endpoint, const std::string& participant) {
+  if (coupler_endpoint.rfind("ipc://", 0) == 0) {
+    const std::filesystem::path socket(coupler_endpoint.substr(6));
+    return "ipc://" + (socket.parent_path() / (participant + ".ipc")).string();
+  }
+  if (coupler_endpoint.rfind("tcp://", 0) == 0) {
+    const std::string rest = coupler_endpoint.substr(6);
+    const auto colon = rest.rfind(':');
+    return "tcp://" + (colon == std::string::npos ? rest : rest.substr(0, colon)) + ":*";
+  }
+  throw UserError(fmt::format("participant '{}': coupler endpoint '{}' is neither ipc:// nor tcp://", participant,
+                              coupler_endpoint));
+}
+
+// Every chunk a participant sends is copied once into a pooled buffer, which is
+// then handed to ZeroMQ without further copies, to each consumer and (for the
+// trace) to the coupler: ZeroMQ frees the buffer, back into the pool, once the
+// last of them has left.
+class PooledChunk {
+ public:
+  PooledChunk(const std::byte* data, std::size_t size) : buffer_(chunk_pool().take()), size_(size) {
+    PFC_ASSERT(size <= chunk_pool().block_bytes(), "chunk of {} bytes, pool blocks of {}", size,
+               chunk_pool().block_bytes());
+    std::memcpy(buffer_.get(), data, size);
+  }
+  zmq::message_t message() const {
+    return shared_message(Frame(std::shared_ptr<const void>(buffer_, buffer_.get()), buffer_.get(), size_));
+  }
+
+ private:
+  std::shared_ptr<std::byte> buffer_;
+  std::size_t size_;
+};
+
+// A participant: a DEALER to the coupler (routing id = its name), a ROUTER inbox
+// that its peers' DEALERs connect to, and one DEALER per consumer it sends to.
 class ZmqClient final : public ClientTransport {
  public:
-  explicit ZmqClient(const ClientOptions& options) : context_(1), socket_(context_, zmq::socket_type::dealer) {
+  explicit ZmqClient(const ClientOptions& options)
+      : name_(options.participant),
+        context_(1),
+        coupler_(context_, zmq::socket_type::dealer),
+        inbox_(context_, zmq::socket_type::router),
+        assembler_({protocol::kCoupler}) {
     if (options.endpoint.empty())
       throw UserError(fmt::format("participant '{}': no coupler endpoint; start it with `pfc run CASE` or set "
                                   "PFC_ENDPOINT to the coupler's address", options.participant));
-    socket_.set(zmq::sockopt::routing_id, options.participant);
-    socket_.set(zmq::sockopt::sndhwm, 0);
-    socket_.set(zmq::sockopt::rcvhwm, 0);
-    socket_.set(zmq::sockopt::linger, 10000);  // let the last data and bye leave before exit
-    socket_.connect(options.endpoint);
+    configure(coupler_);
+    coupler_.set(zmq::sockopt::routing_id, options.participant);
+    coupler_.connect(options.endpoint);
+    inbox_.set(zmq::sockopt::rcvhwm, 0);
+    inbox_.set(zmq::sockopt::linger, 0);
+    const std::string address = inbox_address(options.endpoint, options.participant);
+    try {
+      inbox_.bind(address);
+    } catch (const zmq::error_t& e) {
+      throw UserError(fmt::format("participant '{}': cannot bind its data socket {}: {}", options.participant, address,
+                                  e.what()));
+    }
+    data_endpoint_ = inbox_.get(zmq::sockopt::last_endpoint);
+  }
+
+  std::string data_endpoint() const override { return data_endpoint_; }
+
+  void connect_peers(std::uint16_t self, const std::vector<PeerAddress>& peers) override {
+    PFC_ASSERT(peer_index_.empty(), "participant '{}': connect_peers called twice", name_);
+    peers_ = peers;
+    std::vector<std::uint16_t> senders;
+    for (std::size_t i = 0; i < peers.size(); ++i) {
+      peer_index_[peers[i].name] = i;
+      senders.push_back(static_cast<std::uint16_t>(i));
+    }
+    senders.push_back(protocol::kCoupler);
+    coupler_source_ = peers.size();
+    assembler_ = MessageAssembler(senders);
+    self_ = self;
   }
 
   void send(const protocol::Header& header, const void* payload) override {
-    zmq::message_t head(protocol::kHeaderSize);
-    protocol::encode_header(header, static_cast<std::byte*>(head.data()));
-    socket_.send(head, zmq::send_flags::none);
+    if (header.payload_bytes <= kInlineBytes) {
+      coupler_.send(inline_message(header, payload), zmq::send_flags::none);
+      return;
+    }
+    send_header(coupler_, header);
     const auto* bytes = static_cast<const std::byte*>(payload);
     for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kChunkBytes) {
-      const std::size_t n = std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset);
-      zmq::message_t chunk(bytes + offset, n);  // copies: the caller may reuse payload at once
-      socket_.send(chunk, zmq::send_flags::none);
+      const PooledChunk chunk(bytes + offset, std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset));
+      coupler_.send(chunk.message(), zmq::send_flags::none);
+    }
+  }
+
+  void send_data(const protocol::Header& header, const void* payload, const std::vector<int>& consumers,
+                 bool copy_to_coupler) override {
+    if (header.payload_bytes <= kInlineBytes) {
+      for (int c : consumers) {
+        protocol::Header h = header;
+        h.receiver = static_cast<std::uint16_t>(c);
+        peer(c).send(inline_message(h, payload), zmq::send_flags::none);
+      }
+      if (copy_to_coupler) {
+        protocol::Header h = header;
+        h.receiver = protocol::kCoupler;
+        coupler_.send(inline_message(h, payload), zmq::send_flags::none);
+      }
+      return;
+    }
+    std::vector<zmq::socket_t*> to;
+    for (int c : consumers) {
+      protocol::Header h = header;
+      h.receiver = static_cast<std::uint16_t>(c);
+      to.push_back(&peer(c));
+      send_header(*to.back(), h);
+    }
+    if (copy_to_coupler) {
+      protocol::Header h = header;
+      h.receiver = protocol::kCoupler;
+      to.push_back(&coupler_);
+      send_header(coupler_, h);
+    }
+    const auto* bytes = static_cast<const std::byte*>(payload);
+    for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kChunkBytes) {
+      const PooledChunk chunk(bytes + offset, std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset));
+      for (zmq::socket_t* s : to) s->send(chunk.message(), zmq::send_flags::none);
     }
   }
 
   bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {
-    zmq::message_t head;
-    if (!receive_one(timeout, head)) return false;
-    header = protocol::decode_header(static_cast<const std::byte*>(head.data()), head.size());
-    if (head.size() != protocol::kHeaderSize)
-      throw protocol::DecodeError(fmt::format("header frame of {} bytes, expected {}", head.size(), protocol::kHeaderSize));
-    if (header.payload_bytes == 0) return true;
-    std::byte* out = sink(header);
-    protocol::PayloadHasher hasher;
-    for (std::uint64_t offset = 0; offset < header.payload_bytes;) {
-      zmq::message_t chunk;
-      if (!receive_one(Milliseconds(60000), chunk))
-        throw protocol::DecodeError(fmt::format("truncated message: payload stopped after {} of {} bytes",
-                                                offset, header.payload_bytes));
-      if (chunk.size() > header.payload_bytes - offset)
-        throw protocol::DecodeError("payload chunks longer than the header announced");
-      std::memcpy(out + offset, chunk.data(), chunk.size());
-      hasher.update(chunk.data(), chunk.size());
-      offset += chunk.size();
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      if (take_available(sink, header)) return true;
+      const auto left = deadline - Clock::now();
+      if (left <= Clock::duration::zero()) return false;
+      zmq::pollitem_t items[2] = {{coupler_.handle(), 0, ZMQ_POLLIN, 0}, {inbox_.handle(), 0, ZMQ_POLLIN, 0}};
+      zmq::poll(items, self_ >= 0 ? 2 : 1, std::chrono::ceil<Milliseconds>(left));
     }
-    protocol::verify_payload_checksum(header, hasher.digest());
-    return true;
   }
 
  private:
-  bool receive_one(Milliseconds timeout, zmq::message_t& message) {
-    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
-    if (zmq::poll(&item, 1, timeout) == 0) return false;
-    (void)socket_.recv(message, zmq::recv_flags::none);
-    return true;
+  static void configure(zmq::socket_t& s) {
+    s.set(zmq::sockopt::sndhwm, 0);  // never drop: the schedule bounds what is queued
+    s.set(zmq::sockopt::rcvhwm, 0);
+    s.set(zmq::sockopt::linger, 10000);  // let the last data and bye leave before exit
   }
 
+  // Header and payload in one frame (payloads up to kInlineBytes).
+  static zmq::message_t inline_message(const protocol::Header& header, const void* payload) {
+    zmq::message_t m(protocol::kHeaderSize + header.payload_bytes);
+    auto* out = static_cast<std::byte*>(m.data());
+    protocol::encode_header(header, out);
+    if (header.payload_bytes) std::memcpy(out + protocol::kHeaderSize, payload, header.payload_bytes);
+    return m;
+  }
+
+  static void send_header(zmq::socket_t& s, const protocol::Header& header) {
+    zmq::message_t head(protocol::kHeaderSize);
+    protocol::encode_header(header, static_cast<std::byte*>(head.data()));
+    s.send(head, zmq::send_flags::none);
+  }
+
+  zmq::socket_t& peer(int index) {
+    PFC_ASSERT(index >= 0 && static_cast<std::size_t>(index) < peers_.size() && index != self_,
+               "participant '{}': no peer {} of {}", name_, index, peers_.size());
+    auto& socket = peer_sockets_[index];
+    if (!socket) {
+      socket = std::make_unique<zmq::socket_t>(context_, zmq::socket_type::dealer);
+      configure(*socket);
+      socket->set(zmq::sockopt::routing_id, name_);
+      socket->connect(peers_[index].endpoint);
+    }
+    return *socket;
+  }
+
+  // Feeds every frame that is already here to the assembler; true as soon as one
+  // completes a message.
+  bool take_available(const PayloadSink& sink, protocol::Header& header) {
+    for (;;) {
+      bool got = false;
+      zmq::message_t frame;
+      if (coupler_.recv(frame, zmq::recv_flags::dontwait)) {
+        got = true;
+        if (feed(coupler_source_, frame, sink, header)) return true;
+      }
+      // Peers' data waits in the socket until the welcome said who they are.
+      zmq::message_t id;
+      if (self_ >= 0 && inbox_.recv(id, zmq::recv_flags::dontwait)) {
+        got = true;
+        zmq::message_t body;
+        if (!id.more()) continue;  // malformed: a ROUTER always sees identity + body
+        (void)inbox_.recv(body, zmq::recv_flags::none);
+        auto it = peer_index_.find(id.to_string());
+        if (it == peer_index_.end()) {
+          spdlog::warn("participant '{}': data from '{}', which is not a participant of the case; ignored", name_,
+                       id.to_string());
+          continue;
+        }
+        if (feed(it->second, body, sink, header)) return true;
+      }
+      if (!got) return false;
+    }
+  }
+
+  bool feed(std::size_t source, const zmq::message_t& frame, const PayloadSink& sink, protocol::Header& header) {
+    std::byte* to = assembler_.place(source, frame.size());
+    std::memcpy(to, frame.data(), frame.size());
+    return assembler_.arrived(source, frame.size(), sink, header);
+  }
+
+  std::string name_;
   zmq::context_t context_;
-  zmq::socket_t socket_;
+  zmq::socket_t coupler_;
+  zmq::socket_t inbox_;
+  std::map<int, std::unique_ptr<zmq::socket_t>> peer_sockets_;
+  std::vector<PeerAddress> peers_;
+  std::map<std::string, std::size_t> peer_index_;  // routing id (name) -> participant index
+  std::size_t coupler_source_ = 0;                 // the coupler's source index in assembler_
+  int self_ = -1;
+  MessageAssembler assembler_;
+  std::string data_endpoint_;
 };
 
 std::unique_ptr<HubTransport> make_hub(const HubOptions& options) {

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstring>
 #include <chrono>
 #include <memory>
 #include <set>
@@ -14,6 +15,7 @@
 #include "pfc/protocol/codec.hpp"
 #include "pfc/protocol/handshake.hpp"
 #include "pfc/scheduler/coupling_scheme.hpp"
+#include "pfc/trace/trace_recorder.hpp"
 #include "pfc/trace/trace_writer.hpp"
 
 namespace pfc::coupler {
@@ -23,50 +25,123 @@ using protocol::MessageKind;
 using transport::Frame;
 using Clock = std::chrono::steady_clock;
 
-// Longest the coupler blocks in one receive, so liveness and silence are
-// checked at least this often.
-constexpr auto kPollSlice = std::chrono::milliseconds(100);
+// Longest the coupler blocks in one receive, so liveness, silence and a stop
+// signal are checked at least this often (after mpirun's SIGTERM, SIGKILL
+// follows within a second: the trace must be flushed before).
+constexpr auto kPollSlice = std::chrono::milliseconds(20);
 
 std::string text_of(const std::vector<std::byte>& bytes) {
   return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
 }
 
 std::set<std::string> as_set(const std::vector<std::string>& v) { return {v.begin(), v.end()}; }
+
+// A step whose participant receives nothing from another participant before it
+// (e.g. the first of the order in window 0) is started by an advance from the
+// coupler; every other step starts when its participant has the data it needs
+// (docs/architecture.md).
+bool released_by_data(const scheduler::Step& step) {
+  return std::any_of(step.inputs.begin(), step.inputs.end(), [](const auto& in) { return in.produced_in >= 0; });
+}
+
+// What each participant does in every window, for its welcome: direct data paths
+// need a schedule each participant can follow on its own, i.e. the same steps
+// in every window. Checked over all windows here.
+struct ParticipantPlan {
+  std::vector<protocol::ScheduledInput> inputs;
+  std::vector<protocol::ScheduledOutput> outputs;
+};
+std::vector<ParticipantPlan> plan_participants(const CaseConfig& config, const scheduler::CouplingScheme& scheme) {
+  const std::size_t n = config.participants.size();
+  std::vector<ParticipantPlan> plans(n);
+  const auto windows = static_cast<std::uint64_t>(config.num_windows);
+  auto not_periodic = [&](std::uint64_t k, const std::string& why) {
+    return UserError(fmt::format("coupling scheme '{}' of {}: window {} {}; pfc's participants exchange data directly "
+                                 "and need the same steps in every window",
+                                 scheme.name(), config.path, k, why));
+  };
+  // Lags from window 1 (window 0 has no earlier values), outputs from window 0.
+  const scheduler::SyncPoint first = scheme.sync_point(0);
+  const scheduler::SyncPoint steady = scheme.sync_point(windows > 1 ? 1 : 0);
+  std::vector<bool> seen(n, false);
+  for (const auto& step : first.steps) {
+    const auto p = static_cast<std::size_t>(step.participant);
+    if (seen[p]) throw not_periodic(0, "has two steps of participant '" + config.participants[p].name + "'");
+    seen[p] = true;
+    for (const auto& d : step.outputs) {
+      protocol::ScheduledOutput out{d.field, {}};
+      for (int c : d.to) out.to.push_back(static_cast<std::uint16_t>(c));
+      plans[p].outputs.push_back(out);
+    }
+  }
+  for (const auto& step : steady.steps) {
+    const auto p = static_cast<std::size_t>(step.participant);
+    for (const auto& in : step.inputs) {
+      const int from = config.participant_index(config.fields[in.field].producer);
+      const std::uint64_t lag = windows > 1 ? (in.produced_in < 0 ? 0 : 1 - static_cast<std::uint64_t>(in.produced_in))
+                                            : (in.produced_in < 0 ? 1 : 0);
+      plans[p].inputs.push_back({in.field, static_cast<std::uint16_t>(from), lag});
+    }
+  }
+  for (std::uint64_t k = 0; k < windows; ++k) {
+    const scheduler::SyncPoint sp = k == 0 ? first : scheme.sync_point(k);
+    if (sp.steps.size() != first.steps.size()) throw not_periodic(k, "has a different number of steps");
+    for (std::size_t i = 0; i < sp.steps.size(); ++i) {
+      const auto& step = sp.steps[i];
+      const auto p = static_cast<std::size_t>(step.participant);
+      if (step.participant != first.steps[i].participant) throw not_periodic(k, "has another order");
+      if (step.inputs.size() != plans[p].inputs.size()) throw not_periodic(k, "has other inputs");
+      for (std::size_t j = 0; j < step.inputs.size(); ++j) {
+        const auto& planned = plans[p].inputs[j];
+        const std::int64_t expected = k >= planned.lag ? static_cast<std::int64_t>(k - planned.lag) : -1;
+        if (step.inputs[j].field != planned.field || step.inputs[j].produced_in != expected)
+          throw not_periodic(k, "gives '" + config.participants[p].name + "' other inputs");
+      }
+      if (step.outputs.size() != plans[p].outputs.size()) throw not_periodic(k, "has other outputs");
+    }
+  }
+  return plans;
+}
 }  // namespace
 
 // Everything the coupler knows while a run goes on.
 struct Coupler::State {
   const CaseConfig& config;
   transport::HubTransport& hub;
-  trace::TraceWriter* trace;
+  trace::TraceRecorder* trace;  // null: tracing off
   const LivenessCheck& alive;
+  const std::atomic<int>* stop_signal = nullptr;
   std::size_t n = 0;
 
   // A message being received from one participant: header seen, chunks pending.
+  // Data reaches the coupler only as the trace's copy (the consumers get it straight from the producer).
   struct Incoming {
     bool active = false;
     Header header;
     std::uint64_t remaining = 0;
-    std::vector<int> forward_to;
     std::unique_ptr<protocol::PayloadHasher> hasher;
     std::vector<std::byte> control;  // payload of non-data messages (small)
-    std::vector<Frame> chunks;       // kept (shared, not copied) until the trace records the whole message
+    std::vector<Frame> chunks;       // kept (shared, not copied) for the trace
   };
   std::vector<Incoming> incoming;
   std::vector<Clock::time_point> last_heard;
   std::vector<bool> said_hello, said_bye;
+  std::vector<std::string> data_endpoints;              // from each hello, for the welcomes
   std::vector<std::int64_t> acked;                      // last acknowledged window, -1 none
-  std::vector<std::vector<std::int64_t>> data_window;   // [participant][field] last window it sent
+  // Last window each participant is known to have finished: its own acks, or a
+  // later ack of a consumer whose step needed that window's data (acks go in
+  // batches, so a participant that dies may not have sent its last ones).
+  std::vector<std::int64_t> finished;
+  std::vector<ParticipantPlan> plans;
   std::uint64_t current = protocol::kNoSyncPoint;       // the sync point under way
   double current_time = 0;
   std::string waiting_for;                              // for error messages
   RunSummary summary;
   bool shutting_down = false;
 
-  State(const CaseConfig& c, transport::HubTransport& h, trace::TraceWriter* t, const LivenessCheck& a)
+  State(const CaseConfig& c, transport::HubTransport& h, trace::TraceRecorder* t, const LivenessCheck& a)
       : config(c), hub(h), trace(t), alive(a), n(c.participants.size()), incoming(n), last_heard(n, Clock::now()),
-        said_hello(n, false), said_bye(n, false), acked(n, -1),
-        data_window(n, std::vector<std::int64_t>(c.fields.size(), -1)) {
+        said_hello(n, false), said_bye(n, false), data_endpoints(n), acked(n, -1), finished(n, -1) {
     summary.bytes_per_field.assign(c.fields.size(), 0);
   }
 
@@ -75,6 +150,21 @@ struct Coupler::State {
   std::string where() const {
     if (current == protocol::kNoSyncPoint) return shutting_down ? "at the end of the run" : "during start-up";
     return fmt::format("at sync point {} (t = {:.6g} s)", current, current_time);
+  }
+  // Where participant p is: the window after the last one it is known to have
+  // finished, when that is past the coupler's own walk (which follows the acks).
+  std::string where(std::size_t p) const {
+    if (current == protocol::kNoSyncPoint) return where();
+    const auto at = static_cast<std::uint64_t>(std::max(acked[p], finished[p]) + 1);
+    if (at <= current || at >= static_cast<std::uint64_t>(config.num_windows)) return where();
+    return fmt::format("at sync point {} (t = {:.6g} s)", at, static_cast<double>(at) * config.window);
+  }
+
+  void note_ack(std::size_t p, std::uint64_t window) {
+    acked[p] = static_cast<std::int64_t>(window);
+    finished[p] = std::max(finished[p], acked[p]);
+    for (const auto& in : plans[p].inputs)
+      if (window >= in.lag) finished[in.from] = std::max(finished[in.from], static_cast<std::int64_t>(window - in.lag));
   }
 
   // Sends a coupler message (header + small payload) to one participant and traces it.
@@ -107,8 +197,16 @@ struct Coupler::State {
             // a participant that is gone cannot be told; the others still are
           }
         }
+      // The trace first: after a SIGTERM the time left is short, and a
+      // participant that is gone may hold up the hub's flush.
+      if (trace) {
+        try {
+          trace->drain();
+        } catch (const std::exception& e) {
+          spdlog::error("{}", e.what());  // the run's own failure is the message that counts
+        }
+      }
       hub.flush(std::chrono::milliseconds(2000));
-      if (trace) trace->flush();
     }
     throw UserError(message);
   }
@@ -119,7 +217,7 @@ struct Coupler::State {
       if (said_bye[p]) continue;
       if (auto death = alive(static_cast<int>(p))) {
         said_bye[p] = true;
-        fail(fmt::format("participant '{}' {} {} while the coupler was waiting for {}", name(p), *death, where(),
+        fail(fmt::format("participant '{}' {} {} while the coupler was waiting for {}", name(p), *death, where(p),
                          waiting_for));
       }
     }
@@ -139,13 +237,17 @@ struct Coupler::State {
         continue;
       }
       check_liveness();
+      if (stop_signal && *stop_signal != 0)
+        fail(fmt::format("the coupler was stopped by signal {} {} while it was waiting for {} (under MPI, mpirun "
+                         "sends it when another process of the job ended; its message names it)",
+                         stop_signal->load(), where(), waiting_for));
       const auto now = Clock::now();
       for (std::size_t q = 0; q < n; ++q) {
         const bool watched = watch >= 0 ? static_cast<int>(q) == watch : !said_hello[q];
         if (watched && now - last_heard[q] > limit)
           fail(fmt::format("participant '{}' {} in {:.3g} s {} while the coupler was waiting for {}; {}", name(q),
                            said_hello[q] ? "sent nothing" : "did not connect",
-                           std::chrono::duration<double>(limit).count(), where(), waiting_for, timeout_advice));
+                           std::chrono::duration<double>(limit).count(), where(q), waiting_for, timeout_advice));
       }
     }
   }
@@ -156,8 +258,7 @@ struct Coupler::State {
       if (frame.size() > in.remaining)
         fail(fmt::format("participant '{}' sent {} payload bytes more than its {} message announced {}", name(p),
                          frame.size() - in.remaining, protocol::to_string(in.header.kind), where()));
-      for (int c : in.forward_to) hub.send(c, frame);
-      if (trace) in.chunks.push_back(frame);
+      if (trace && in.header.kind == MessageKind::data) in.chunks.push_back(frame);
       in.hasher->update(frame.data(), frame.size());
       if (in.header.kind != MessageKind::data)
         in.control.insert(in.control.end(), frame.data(), frame.data() + frame.size());
@@ -167,10 +268,14 @@ struct Coupler::State {
     }
     Header h;
     try {
-      if (frame.size() != protocol::kHeaderSize)
-        throw protocol::DecodeError(fmt::format("a header frame of {} bytes, expected {}", frame.size(),
+      if (frame.size() < protocol::kHeaderSize)
+        throw protocol::DecodeError(fmt::format("a header frame of {} bytes, expected at least {}", frame.size(),
                                                 protocol::kHeaderSize));
-      h = protocol::decode_header(frame.data(), frame.size());
+      h = protocol::decode_header(frame.data(), protocol::kHeaderSize);
+      if (frame.size() > protocol::kHeaderSize && frame.size() - protocol::kHeaderSize != h.payload_bytes)
+        throw protocol::DecodeError(fmt::format("a {} frame carries {} payload bytes, its header announced {}",
+                                                protocol::to_string(h.kind), frame.size() - protocol::kHeaderSize,
+                                                h.payload_bytes));
     } catch (const protocol::DecodeError& e) {
       fail(fmt::format("participant '{}' sent a malformed message {}: {}", name(p), where(), e.what()));
     }
@@ -183,10 +288,13 @@ struct Coupler::State {
     in.remaining = h.payload_bytes;
     in.hasher = std::make_unique<protocol::PayloadHasher>();
     if (h.kind == MessageKind::data) begin_data(p, h);
-    if (in.remaining == 0) complete(p);
+    if (frame.size() > protocol::kHeaderSize)  // header and payload in one frame: the payload is its rest
+      on_frame(p, Frame(frame.owner(), frame.data() + protocol::kHeaderSize, frame.size() - protocol::kHeaderSize));
+    else if (in.remaining == 0)
+      complete(p);
   }
 
-  // A data header: check it against the schedule and forward it (re-addressed) to the consumers.
+  // A data header (the trace's copy of a message sent to the consumers): check it against the schedule.
   void begin_data(int p, const Header& h) {
     if (h.field >= config.fields.size())
       fail(fmt::format("participant '{}' sent data of unknown field id {} {}", name(p), h.field, where()));
@@ -194,21 +302,29 @@ struct Coupler::State {
     if (field.producer != name(p))
       fail(fmt::format("participant '{}' sent field '{}' {}, but the case file says '{}' offers it", name(p),
                        field.name, where(), field.producer));
-    if (h.sync_point != current)
-      fail(fmt::format("participant '{}' sent field '{}' for sync point {} {}; data must belong to the window under way",
-                       name(p), field.name, h.sync_point, where()));
-    Incoming& in = incoming[p];
-    for (const auto& consumer : field.consumers) {
-      const int c = config.participant_index(consumer);
-      in.forward_to.push_back(c);
-      Header out = h;
-      out.receiver = static_cast<std::uint16_t>(c);
-      std::byte head[protocol::kHeaderSize];
-      protocol::encode_header(out, head);
-      hub.send(c, Frame::copy_of(head, sizeof head));
+    const auto window = static_cast<std::uint64_t>(acked[p] + 1);
+    if (h.sync_point < window || h.sync_point >= static_cast<std::uint64_t>(config.num_windows))
+      fail(fmt::format("participant '{}' sent field '{}' for sync point {} after it acknowledged window {} {}",
+                       name(p), field.name, h.sync_point, acked[p], where()));
+    if (!trace)
+      fail(fmt::format("participant '{}' sent a copy of field '{}' to the coupler, but tracing is off {}", name(p),
+                       field.name, where()));
+  }
+
+  // An ack carries the payload bytes of each field the participant sent in the
+  // window (i64 per field id), for the run's summary and progress.
+  void count_acked_bytes(int p, const Header& h, const std::vector<std::byte>& payload) {
+    if (h.payload_bytes == 0) return;
+    if (h.element_type != protocol::ElementType::i64 || h.element_count() != config.fields.size())
+      fail(fmt::format("participant '{}' sent an ack with a {} payload of {} elements, expected i64 x {} {}", name(p),
+                       protocol::to_string(h.element_type), h.element_count(), config.fields.size(), where()));
+    for (std::size_t f = 0; f < config.fields.size(); ++f) {
+      std::int64_t bytes = 0;
+      std::memcpy(&bytes, payload.data() + f * sizeof bytes, sizeof bytes);
+      if (bytes <= 0) continue;
+      summary.bytes_per_field[f] += static_cast<std::uint64_t>(bytes);
+      summary.bytes_forwarded += static_cast<std::uint64_t>(bytes) * config.fields[f].consumers.size();
     }
-    summary.bytes_forwarded += h.payload_bytes * field.consumers.size();
-    summary.bytes_per_field[h.field] += h.payload_bytes;
   }
 
   void complete(int p) {
@@ -217,9 +333,8 @@ struct Coupler::State {
     const Header& h = in.header;
     // Recorded whole, once complete: frames of different participants may interleave.
     if (trace) {
-      trace->begin_message(h);
-      for (const Frame& f : in.chunks) trace->append_payload(f.data(), f.size());
-      trace->end_message();
+      if (h.kind == MessageKind::data) trace->record(h, std::move(in.chunks));
+      else trace->record(h, in.control.data());
       in.chunks.clear();
     }
     try {
@@ -230,16 +345,23 @@ struct Coupler::State {
     ++summary.messages;
     switch (h.kind) {
       case MessageKind::hello: on_hello(p, text_of(in.control)); break;
-      case MessageKind::data: data_window[p][h.field] = static_cast<std::int64_t>(h.sync_point); break;
+      case MessageKind::data: break;
       case MessageKind::ack:
-        if (h.sync_point != current)
-          fail(fmt::format("participant '{}' acknowledged sync point {} {}", name(p), h.sync_point, where()));
-        acked[p] = static_cast<std::int64_t>(h.sync_point);
+        if (h.sync_point != static_cast<std::uint64_t>(acked[p] + 1) ||
+            h.sync_point >= static_cast<std::uint64_t>(config.num_windows))
+          fail(fmt::format("participant '{}' acknowledged sync point {} after {} {}", name(p), h.sync_point, acked[p],
+                           where()));
+        count_acked_bytes(p, h, in.control);
+        note_ack(static_cast<std::size_t>(p), h.sync_point);
         break;
       case MessageKind::heartbeat: break;
       case MessageKind::error:
         said_bye[p] = true;  // it has stopped: do not tell it again
-        fail(fmt::format("participant '{}' reported an error {}: {}", name(p), where(), text_of(in.control)));
+        fail(fmt::format("participant '{}' reported an error {}: {}", name(p),
+                         h.sync_point == protocol::kNoSyncPoint
+                             ? where()
+                             : fmt::format("at sync point {} (t = {:.6g} s)", h.sync_point, h.time),
+                         text_of(in.control)));
       case MessageKind::bye:
         said_bye[p] = true;
         if (!shutting_down)
@@ -277,6 +399,7 @@ struct Coupler::State {
       problems.push_back(fmt::format("it needs [{}], the case file says [{}]", fmt::join(hello.needs, ", "),
                                      fmt::join(expected.needs, ", ")));
     said_hello[p] = true;
+    data_endpoints[p] = hello.data_endpoint;
     if (!problems.empty())
       fail(fmt::format("participant '{}' (pid {} on {}) refused at connect: {}; fix the participant or "
                        "participants[{}] in {}",
@@ -290,15 +413,22 @@ Coupler::Coupler(const CaseConfig& config, transport::HubTransport& hub, trace::
 
 RunSummary Coupler::run() {
   const auto started = Clock::now();
-  State s(config_, hub_, trace_, alive_);
+  // The trace is written on a thread of its own; the recorder drains it before run() returns or throws.
+  std::unique_ptr<trace::TraceRecorder> recorder;
+  if (trace_) recorder = std::make_unique<trace::TraceRecorder>(*trace_);
+  State s(config_, hub_, recorder.get(), alive_);
+  s.stop_signal = stop_signal_;
   const auto scheme = scheduler::make_coupling_scheme(config_);
+  s.plans = plan_participants(config_, *scheme);
+  const auto& plans = s.plans;
   const auto ms = [](double seconds) { return std::chrono::milliseconds(static_cast<long long>(seconds * 1000)); };
   const auto timeout = ms(config_.transport.timeout);
   const std::string timeout_advice = fmt::format(
       "it may hang or be slower than allowed: raise transport.timeout in {}, or call heartbeat() in long computations",
       config_.path);
 
-  // 1. Handshake: every participant says hello, then each gets its welcome.
+  // 1. Handshake: every participant says hello, then each gets its welcome
+  //    with its schedule and everyone's data endpoint.
   s.waiting_for = "every participant to connect and say hello";
   s.pump([&] { return std::all_of(s.said_hello.begin(), s.said_hello.end(), [](bool b) { return b; }); }, -1,
          ms(config_.transport.connect_timeout),
@@ -312,26 +442,35 @@ RunSummary Coupler::run() {
     w.num_windows = static_cast<std::uint64_t>(config_.num_windows);
     w.substeps = config_.participants[p].substeps;
     w.case_name = config_.name;
+    for (std::size_t q = 0; q < s.n; ++q) w.peers.push_back({config_.participants[q].name, s.data_endpoints[q]});
+    w.inputs = plans[p].inputs;
+    w.outputs = plans[p].outputs;
+    w.trace = recorder != nullptr;
     s.send_control(static_cast<int>(p), MessageKind::welcome, protocol::encode_welcome(w));
   }
 
-  // 2. The sync points, in order: each step advances one participant and waits for its data and ack.
+  // 2. The sync points, in order. The coupler follows each participant's acks;
+  //    the data goes straight from producer to consumers, and a step starts when
+  //    its participant has its data (or, with nothing to wait for, the coupler's advance).
   for (std::uint64_t k = 0; k < static_cast<std::uint64_t>(config_.num_windows); ++k) {
     const scheduler::SyncPoint sp = scheme->sync_point(k);
     s.current = k;
     s.current_time = sp.time;
     for (const auto& step : sp.steps) {
       const int p = step.participant;
-      s.send_control(p, MessageKind::advance);
+      if (!released_by_data(step)) s.send_control(p, MessageKind::advance);
       s.last_heard[p] = Clock::now();
-      s.waiting_for = fmt::format("its data and ack of window {}", k);
-      s.pump([&] { return s.acked[p] == static_cast<std::int64_t>(k); }, p, timeout, timeout_advice);
-      for (const auto& d : step.outputs)
-        if (s.data_window[p][d.field] != static_cast<std::int64_t>(k))
-          s.fail(fmt::format("participant '{}' acknowledged window {} without sending field '{}', which it offers in {}",
-                             s.name(p), k, config_.fields[d.field].name, config_.path));
+      s.waiting_for = fmt::format("its ack of window {}", k);
+      s.pump([&] { return s.acked[p] >= static_cast<std::int64_t>(k); }, p, timeout, timeout_advice);
     }
-    if (trace_) trace_->flush();  // a crash from here on leaves the trace readable up to this window
+    if (recorder) {
+      recorder->flush();  // once written, a crash leaves the trace readable up to this window
+      try {
+        recorder->check();
+      } catch (const UserError& e) {
+        s.fail(e.what());
+      }
+    }
     if (progress_) {
       Progress pr;
       pr.windows_done = k + 1;
@@ -354,7 +493,13 @@ RunSummary Coupler::run() {
     s.pump([&] { return bool(s.said_bye[p]); }, static_cast<int>(p), timeout, timeout_advice);
   }
   hub_.flush(std::chrono::milliseconds(5000));
-  if (trace_) trace_->flush();
+  if (recorder) {
+    try {
+      recorder->drain();
+    } catch (const UserError& e) {
+      s.fail(e.what());
+    }
+  }
   s.summary.windows = static_cast<std::uint64_t>(config_.num_windows);
   s.summary.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
   return s.summary;

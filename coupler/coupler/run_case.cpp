@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -108,7 +110,7 @@ int run_zmq(const CaseConfig& config, const RunOptions& options) {
     }
   } remove_ipc{ipc_dir};
 
-  transport::HubOptions hub_options{config.transport, participant_names(config), ipc_dir};
+  transport::HubOptions hub_options{config.transport, participant_names(config), ipc_dir, config.trace.enabled};
   auto hub = transport::find_transport(config.transport.type).make_hub(hub_options);
   auto trace = open_trace(config);
 
@@ -237,11 +239,17 @@ int run_case(const CaseConfig& config, const RunOptions& options) {
 }
 
 int serve_case(const CaseConfig& config, const RunOptions& options) {
-  transport::HubOptions hub_options{config.transport, participant_names(config), run_directory(config)};
+  transport::HubOptions hub_options{config.transport, participant_names(config), run_directory(config),
+                                    config.trace.enabled};
   auto hub = transport::find_transport(config.transport.type).make_hub(hub_options);
   auto trace = open_trace(config);
   ProgressDisplay display(stdout, options.progress);
   Coupler coupler(config, *hub, trace.get(), {}, [&](const Progress& pr) { display.update(pr); });
+  // mpirun stops the job with SIGTERM when a process ended: the coupler then
+  // still records what has arrived and flushes the trace.
+  static std::atomic<int> stop_signal{0};
+  std::signal(SIGTERM, [](int signal) { stop_signal = signal; });
+  coupler.stop_on(&stop_signal);
   try {
     const RunSummary summary = coupler.run();
     display.finish();

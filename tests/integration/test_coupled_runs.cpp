@@ -113,7 +113,10 @@ void expect_trace_holds_what_was_sent(const fs::path& trace_file, std::uint64_t 
   EXPECT_EQ(data_seen.size(), windows * 5) << "each field once per window";
   EXPECT_EQ(kinds[MessageKind::hello], 3u);
   EXPECT_EQ(kinds[MessageKind::welcome], 3u);
-  EXPECT_EQ(kinds[MessageKind::advance], windows * 3);
+  // Data goes straight from producer to consumers, and a step starts when its data
+  // is in; only a step that receives nothing from the others before it gets an
+  // advance from the coupler: dem (first of the order) in window 0.
+  EXPECT_EQ(kinds[MessageKind::advance], 1u);
   EXPECT_EQ(kinds[MessageKind::ack], windows * 3);
   EXPECT_EQ(kinds[MessageKind::bye], 6u);  // three from the coupler, three answers
 }

@@ -31,7 +31,7 @@ T take(const json& j, const char* key, const char* what) {
 std::string encode_hello(const Hello& h) {
   return json{{"name", h.name},         {"role", h.role},         {"protocol_version", h.protocol_version},
               {"offers", h.offers},     {"needs", h.needs},       {"case_hash", h.case_hash},
-              {"pid", h.pid},           {"host", h.host}}
+              {"pid", h.pid},           {"host", h.host},         {"data_endpoint", h.data_endpoint}}
       .dump();
 }
 
@@ -46,15 +46,21 @@ Hello decode_hello(const std::string& text) {
   h.case_hash = take<std::string>(j, "case_hash", "hello");
   h.pid = take<std::int64_t>(j, "pid", "hello");
   h.host = take<std::string>(j, "host", "hello");
+  if (j.contains("data_endpoint")) h.data_endpoint = take<std::string>(j, "data_endpoint", "hello");
   return h;
 }
 
 std::string encode_welcome(const Welcome& w) {
   json fields = json::array();
   for (const auto& f : w.fields) fields.push_back({{"name", f.name}, {"id", f.id}});
+  json peers = json::array(), inputs = json::array(), outputs = json::array();
+  for (const auto& p : w.peers) peers.push_back({{"name", p.name}, {"data_endpoint", p.data_endpoint}});
+  for (const auto& i : w.inputs) inputs.push_back({{"field", i.field}, {"from", i.from}, {"lag", i.lag}});
+  for (const auto& o : w.outputs) outputs.push_back({{"field", o.field}, {"to", o.to}});
   return json{{"participant_index", w.participant_index}, {"fields", fields},
               {"window", w.window}, {"end_time", w.end_time}, {"num_windows", w.num_windows},
-              {"substeps", w.substeps}, {"case_name", w.case_name}}
+              {"substeps", w.substeps}, {"case_name", w.case_name}, {"peers", peers},
+              {"inputs", inputs}, {"outputs", outputs}, {"trace", w.trace}}
       .dump();
 }
 
@@ -69,6 +75,18 @@ Welcome decode_welcome(const std::string& text) {
   w.num_windows = take<std::uint64_t>(j, "num_windows", "welcome");
   w.substeps = take<int>(j, "substeps", "welcome");
   w.case_name = take<std::string>(j, "case_name", "welcome");
+  if (j.contains("peers"))
+    for (const auto& p : take<json>(j, "peers", "welcome"))
+      w.peers.push_back({take<std::string>(p, "name", "welcome peer"), take<std::string>(p, "data_endpoint", "welcome peer")});
+  if (j.contains("inputs"))
+    for (const auto& i : take<json>(j, "inputs", "welcome"))
+      w.inputs.push_back({take<std::uint32_t>(i, "field", "welcome input"), take<std::uint16_t>(i, "from", "welcome input"),
+                          take<std::uint64_t>(i, "lag", "welcome input")});
+  if (j.contains("outputs"))
+    for (const auto& o : take<json>(j, "outputs", "welcome"))
+      w.outputs.push_back({take<std::uint32_t>(o, "field", "welcome output"),
+                           take<std::vector<std::uint16_t>>(o, "to", "welcome output")});
+  if (j.contains("trace")) w.trace = take<bool>(j, "trace", "welcome");
   return w;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // A frame is one piece of a message in transit: the 96-byte header or one
-// payload chunk of at most kChunkBytes. Frames share their bytes (refcounted),
-// so the coupler forwards a chunk to several receivers and traces it without
-// copying it.
+// payload chunk of at most kChunkBytes (or a header with its payload, up to
+// kInlineBytes). Frames share their bytes (refcounted), so a chunk goes to
+// several receivers (the consumers, the coupler's trace) without being copied.
 #include <cstddef>
 #include <cstring>
 #include <memory>
@@ -11,8 +11,12 @@ namespace pfc::transport {
 
 // Large arrays travel as 1 MiB chunks: measured here, ZeroMQ moves 1 MB frames
 // at about 1.2 GB/s but a single 80 MB frame at 0.2 GB/s, and chunks let the
-// coupler forward while the rest is still arriving.
+// receiver check and place the array while the rest is still arriving.
 inline constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
+// A message whose payload is at most this large travels as one frame, header
+// and payload together: one transport message per hop instead of two halves the
+// fixed cost of a small exchange (protocols/README.md, "Messages and frames").
+inline constexpr std::size_t kInlineBytes = std::size_t{256} << 10;
 
 class Frame {
  public:

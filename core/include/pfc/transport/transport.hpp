@@ -1,8 +1,10 @@
 #pragma once
 // The two ends of a transport. The coupler holds a HubTransport with one
 // connection per participant; each participant holds a ClientTransport to the
-// coupler. Messages are header frame + payload chunk frames, in order, per
-// connection. Implementations are selected by name (transport_registry.hpp).
+// coupler and direct data paths to its peers (the participants it sends fields
+// to or receives fields from; docs/architecture.md). Messages are header frame +
+// payload chunk frames, in order, per connection. Implementations are selected
+// by name (transport_registry.hpp).
 #include <chrono>
 #include <cstddef>
 #include <functional>
@@ -31,17 +33,39 @@ class HubTransport {
 };
 
 // Where a received payload goes: given the (validated) header, returns a buffer of
-// header.payload_bytes bytes. Lets participants reuse their own arrays.
+// header.payload_bytes bytes. Lets participants reuse their own arrays. Messages
+// of several senders may be under way at once: the buffer must stay valid until
+// that message is returned, which may be by a later receive().
 using PayloadSink = std::function<std::byte*(const protocol::Header&)>;
+
+struct PeerAddress {
+  std::string name;
+  std::string endpoint;  // its data_endpoint()
+};
 
 class ClientTransport {
  public:
   virtual ~ClientTransport() = default;
-  // Sends header + payload (payload_bytes from the header), chunked. Returns when the
-  // caller may reuse `payload`.
+  // Sends header + payload (payload_bytes from the header), chunked, to the coupler.
+  // Returns when the caller may reuse `payload`.
   virtual void send(const protocol::Header& header, const void* payload) = 0;
-  // Waits at most `timeout` for the next whole message; validates the header and the
-  // payload checksum (throws protocol::DecodeError). Returns false on timeout.
+
+  // Where peers reach this participant, told to the coupler in hello ("" when the
+  // transport needs no address, as MPI).
+  virtual std::string data_endpoint() const = 0;
+  // From the coupler's welcome: this participant's index and every participant's
+  // name and data endpoint, by index. Called once, before send_data().
+  virtual void connect_peers(std::uint16_t self, const std::vector<PeerAddress>& peers) = 0;
+  // Sends a data message straight to each participant in `consumers` (the header's
+  // receiver set to each) and, when `copy_to_coupler`, the same bytes to the
+  // coupler for its trace (receiver = coupler). Returns when the caller may
+  // reuse `payload`.
+  virtual void send_data(const protocol::Header& header, const void* payload, const std::vector<int>& consumers,
+                         bool copy_to_coupler) = 0;
+
+  // Waits at most `timeout` for the next whole message from the coupler or any
+  // peer (header.sender says which); validates the header and the payload
+  // checksum (throws protocol::DecodeError). Returns false on timeout.
   virtual bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) = 0;
 };
 

@@ -14,6 +14,10 @@ struct HubOptions {
   TransportConfig config;
   std::vector<std::string> participants;  // index -> name
   std::string run_directory;              // for ipc sockets
+  // The coupler traces: the participants' copies must not wait for it, so it
+  // polls actively (MPI); without a trace it polls lazily and leaves the cores
+  // to the participants.
+  bool trace = false;
 };
 
 struct ClientOptions {

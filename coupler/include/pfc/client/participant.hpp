@@ -1,6 +1,7 @@
 #pragma once
-// The client library a participant (a solver adapter) links. The coupler drives;
-// the participant answers. A backend's main loop is:
+// The client library a participant (a solver adapter) links. The coupler keeps
+// the schedule and the trace; the data goes straight to the participants that
+// need it (docs/architecture.md). A backend's main loop is:
 //
 //   pfc::client::Participant p("dem", {"particle_state"}, {"particle_forces"});
 //   pfc::client::Window w;
@@ -17,6 +18,7 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
+#include <utility>
 #include <memory>
 #include <string>
 #include <vector>
@@ -63,8 +65,8 @@ class Participant {
   const protocol::Welcome& welcome() const { return welcome_; }
   const std::string& name() const { return options_.participant; }
 
-  // Waits for the coupler's next instruction. True: compute window `w`; the fields
-  // it delivered for it are readable. False: the run ended normally.
+  // Waits until this participant's next window may start. True: compute window
+  // `w`; the fields it receives for it are readable. False: the run ended normally.
   bool next_window(Window& w);
 
   bool has(const std::string& field) const;
@@ -82,19 +84,47 @@ class Participant {
   void fail(const std::string& message);
 
  private:
+  // A received array: its header and bytes (buffers are reused from window to window).
+  struct Slot {
+    protocol::Header header;
+    std::vector<std::byte> bytes;
+    bool complete = false;
+  };
   void send_control(protocol::MessageKind kind, const std::string& text = {});
   std::uint32_t field_id(const std::string& name) const;
+  std::byte* place(const protocol::Header& header);  // the transport's PayloadSink
+  void receive_one();                                // waits for and handles one message
+  void handle(const protocol::Header& header);       // a message from the coupler or a peer
+  bool released_by_data(std::uint64_t window) const;  // false: that step waits for the coupler's advance
+  bool ready(std::uint64_t window) const;            // has what its step in `window` needs
+  void send_pending_ack();  // the batch, in window order
+  void start(std::uint64_t window);                  // makes that step's inputs readable
+  void wait_for_bye();
 
   ConnectOptions options_;
   std::unique_ptr<transport::ClientTransport> transport_;
+  transport::PayloadSink sink_;
   protocol::Welcome welcome_;
   std::map<std::string, std::uint32_t> field_ids_;
-  struct Inbox {
-    protocol::Header header;
-    std::vector<std::byte> bytes;  // reused from window to window
-    bool valid = false;
+  // Data comes straight from the producers and may arrive before this
+  // participant is ready for it: kept by (field, window) until its step.
+  std::map<std::pair<std::uint32_t, std::uint64_t>, Slot> arrivals_;
+  std::map<std::uint32_t, Slot> inbox_;  // what read() gives in the current window
+  std::vector<std::vector<std::byte>> spare_buffers_;
+  std::vector<std::byte> control_;       // payload of the coupler's message under way
+  protocol::Header control_header_;      // the coupler's last message
+  std::int64_t advanced_ = -1;           // last window the coupler sent an advance for
+  bool got_bye_ = false;
+  std::uint64_t next_index_ = 0;         // the window of this participant's next step
+  std::vector<std::int64_t> written_;    // payload bytes written in this window, by field id (-1: not written)
+  // Acks of finished windows not sent yet (they go in batches, rate-limited).
+  struct PendingAck {
+    std::uint64_t window = 0;
+    double time = 0;
+    std::vector<std::int64_t> bytes;  // payload bytes written in it, by field id
   };
-  std::map<std::uint32_t, Inbox> inbox_;
+  std::vector<PendingAck> pending_acks_;
+  std::chrono::steady_clock::time_point last_ack_sent_;
   Window current_;
   bool in_window_ = false;
   bool finished_ = false;

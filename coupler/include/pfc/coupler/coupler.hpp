@@ -1,9 +1,12 @@
 #pragma once
-// The coupler: accepts the participants (handshake), then walks the sync
-// points of the coupling scheme, telling each participant when to advance,
-// forwarding every data frame to the field's consumers as it arrives, tracing
-// every message, and bounding every wait. Any failure stops everyone with one
+// The coupler: accepts the participants (handshake, with each participant's
+// schedule and its peers' data endpoints), then follows the sync points of the
+// coupling scheme through the participants' acks while the data goes straight
+// from producers to consumers (docs/architecture.md); it sends an advance only
+// to a step that waits for no data, traces every message (the producers send
+// it copies), and bounds every wait. Any failure stops everyone with one
 // message naming who, at which sync point, and what the coupler was waiting for.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -48,6 +51,11 @@ class Coupler {
   // Runs the whole case. Throws pfc::UserError (after telling every participant)
   // when anything fails.
   RunSummary run();
+  // A signal number set asynchronously (a SIGTERM handler) to stop the run: the
+  // coupler records what has arrived, flushes the trace and fails naming the
+  // signal. Under MPI, mpirun sends SIGTERM to the coupler when another process
+  // of the job ended, and SIGKILL only after a grace period.
+  void stop_on(const std::atomic<int>* signal) { stop_signal_ = signal; }
 
  private:
   struct State;
@@ -56,6 +64,7 @@ class Coupler {
   trace::TraceWriter* trace_;
   LivenessCheck alive_;
   ProgressCallback progress_;
+  const std::atomic<int>* stop_signal_ = nullptr;
 };
 
 }  // namespace pfc::coupler

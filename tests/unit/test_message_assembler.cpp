@@ -1,0 +1,156 @@
+// MessageAssembler: whole messages from the interleaved frames of several
+// senders (a participant receives from the coupler and its peers at once),
+// payload in the header's frame or in chunks, and every malformed case refused.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <map>
+#include <vector>
+
+#include "pfc/protocol/codec.hpp"
+#include "pfc/transport/buffer_pool.hpp"
+#include "pfc/transport/message_assembler.hpp"
+
+namespace {
+
+using pfc::protocol::DecodeError;
+using pfc::protocol::ElementType;
+using pfc::protocol::Header;
+using pfc::protocol::MessageKind;
+using pfc::transport::MessageAssembler;
+
+Header data_header(std::uint16_t sender, const std::vector<double>& values, std::uint64_t window = 0) {
+  Header h;
+  h.kind = MessageKind::data;
+  h.sender = sender;
+  h.receiver = 9;
+  h.field = 1;
+  h.sync_point = window;
+  pfc::protocol::describe_payload(h, ElementType::f64, {values.size()}, values.data());
+  return h;
+}
+
+std::vector<std::byte> header_frame(const Header& h, const void* inline_payload = nullptr) {
+  std::vector<std::byte> f(pfc::protocol::kHeaderSize + (inline_payload ? h.payload_bytes : 0));
+  pfc::protocol::encode_header(h, f.data());
+  if (inline_payload) std::memcpy(f.data() + pfc::protocol::kHeaderSize, inline_payload, h.payload_bytes);
+  return f;
+}
+
+// Feeds one frame as a transport does: place, copy, arrived.
+bool feed(MessageAssembler& a, std::size_t source, const void* bytes, std::size_t size,
+          const pfc::transport::PayloadSink& sink, Header& out) {
+  std::memcpy(a.place(source, size), bytes, size);
+  return a.arrived(source, size, sink, out);
+}
+
+TEST(MessageAssembler, InterleavedChunksOfTwoSendersArriveWhole) {
+  MessageAssembler a({0, 1, pfc::protocol::kCoupler});
+  std::vector<double> x(300), y(500);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 1.5 * i;
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = -2.0 * i;
+  std::map<std::uint16_t, std::vector<std::byte>> buffers;
+  auto sink = [&](const Header& h) {
+    buffers[h.sender].resize(h.payload_bytes);
+    return buffers[h.sender].data();
+  };
+  const Header hx = data_header(0, x), hy = data_header(1, y);
+  Header got;
+  const auto fx = header_frame(hx), fy = header_frame(hy);
+  EXPECT_FALSE(feed(a, 0, fx.data(), fx.size(), sink, got));
+  EXPECT_FALSE(feed(a, 1, fy.data(), fy.size(), sink, got));
+  // Chunks of 1000 bytes, alternating between the senders.
+  const auto* px = reinterpret_cast<const std::byte*>(x.data());
+  const auto* py = reinterpret_cast<const std::byte*>(y.data());
+  std::size_t ox = 0, oy = 0;
+  int completed = 0;
+  while (ox < hx.payload_bytes || oy < hy.payload_bytes) {
+    if (ox < hx.payload_bytes) {
+      const std::size_t n = std::min<std::size_t>(1000, hx.payload_bytes - ox);
+      if (feed(a, 0, px + ox, n, sink, got)) {
+        ++completed;
+        EXPECT_EQ(got.sender, 0);
+      }
+      ox += n;
+    }
+    if (oy < hy.payload_bytes) {
+      const std::size_t n = std::min<std::size_t>(1000, hy.payload_bytes - oy);
+      if (feed(a, 1, py + oy, n, sink, got)) {
+        ++completed;
+        EXPECT_EQ(got.sender, 1);
+      }
+      oy += n;
+    }
+  }
+  EXPECT_EQ(completed, 2);
+  EXPECT_EQ(std::memcmp(buffers[0].data(), x.data(), hx.payload_bytes), 0);
+  EXPECT_EQ(std::memcmp(buffers[1].data(), y.data(), hy.payload_bytes), 0);
+}
+
+TEST(MessageAssembler, PayloadInTheHeadersFrameIsOneMessage) {
+  MessageAssembler a({0});
+  const std::vector<double> x{1, 2, 3};
+  std::vector<std::byte> out;
+  auto sink = [&](const Header& h) {
+    out.resize(h.payload_bytes);
+    return out.data();
+  };
+  const Header h = data_header(0, x);
+  const auto f = header_frame(h, x.data());
+  Header got;
+  EXPECT_TRUE(feed(a, 0, f.data(), f.size(), sink, got));
+  EXPECT_EQ(got.payload_bytes, 24u);
+  EXPECT_EQ(std::memcmp(out.data(), x.data(), 24), 0);
+}
+
+TEST(MessageAssembler, RefusesWhatDoesNotFit) {
+  std::vector<std::byte> out(64);
+  auto sink = [&](const Header&) { return out.data(); };
+  Header got;
+  const std::vector<double> x{1, 2, 3};
+  {  // a first frame shorter than a header
+    MessageAssembler a({0});
+    const std::vector<std::byte> short_frame(40);
+    EXPECT_THROW(feed(a, 0, short_frame.data(), short_frame.size(), sink, got), DecodeError);
+  }
+  {  // a sender that is not the connection's
+    MessageAssembler a({0, 1});
+    const auto f = header_frame(data_header(1, x), x.data());
+    EXPECT_THROW(feed(a, 0, f.data(), f.size(), sink, got), DecodeError);
+  }
+  {  // payload in the header's frame, but fewer bytes than announced
+    MessageAssembler a({0});
+    auto f = header_frame(data_header(0, x), x.data());
+    f.resize(f.size() - 8);
+    EXPECT_THROW(feed(a, 0, f.data(), f.size(), sink, got), DecodeError);
+  }
+  {  // a chunk beyond the announced payload
+    MessageAssembler a({0});
+    const auto f = header_frame(data_header(0, x));
+    EXPECT_FALSE(feed(a, 0, f.data(), f.size(), sink, got));
+    EXPECT_THROW(a.place(0, 32), DecodeError);
+  }
+  {  // a corrupted chunk fails the checksum once the payload is in
+    MessageAssembler a({0});
+    const auto f = header_frame(data_header(0, x));
+    EXPECT_FALSE(feed(a, 0, f.data(), f.size(), sink, got));
+    std::vector<double> bad = x;
+    bad[1] = 7;
+    EXPECT_THROW(feed(a, 0, bad.data(), 24, sink, got), DecodeError);
+  }
+}
+
+TEST(BufferPool, ReusesReturnedBlocksAndKeepsABoundedNumber) {
+  pfc::transport::BufferPool pool(4096, 2);
+  std::byte* first = nullptr;
+  {
+    auto a = pool.take();
+    first = a.get();
+  }
+  EXPECT_EQ(pool.take().get(), first) << "a returned block is handed out again";
+  auto a = pool.take(), b = pool.take(), c = pool.take();
+  EXPECT_NE(a.get(), b.get());
+  EXPECT_NE(b.get(), c.get());
+}
+
+}  // namespace
