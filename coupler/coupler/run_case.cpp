@@ -49,7 +49,7 @@ void print_summary(const CaseConfig& config, const RunSummary& s) {
   std::printf("pfc: run '%s' finished: %llu windows (t = %.6g s) in %.2f s wall, %.1f windows/s\n",
               config.name.c_str(), static_cast<unsigned long long>(s.windows), config.end_time, s.wall_seconds,
               s.wall_seconds > 0 ? double(s.windows) / s.wall_seconds : 0.0);
-  std::printf("     %llu messages, %.1f MB forwarded (%.1f MB/s)\n", static_cast<unsigned long long>(s.messages),
+  std::printf("     %llu messages, %.1f MB of field data exchanged between participants (%.1f MB/s)\n", static_cast<unsigned long long>(s.messages),
               double(s.bytes_forwarded) / 1e6, s.wall_seconds > 0 ? double(s.bytes_forwarded) / 1e6 / s.wall_seconds : 0.0);
   for (const auto& f : config.fields)
     std::printf("     field %-20s %s -> %zu consumer(s): %.1f MB sent\n", f.name.c_str(), f.producer.c_str(),
