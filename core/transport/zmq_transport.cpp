@@ -199,6 +199,18 @@ class ZmqClient final : public ClientTransport {
     data_endpoint_ = inbox_.get(zmq::sockopt::last_endpoint);
   }
 
+  // A participant's transport goes away after the bye exchange (or when the run
+  // failed). By then every consumer has acknowledged every window it needed, so a
+  // peer socket can only still hold data for a window past the end (a lag-1 field
+  // of the last window), which nobody reads and whose consumer may have exited:
+  // without linger 0 the process would wait out the 10 s linger at exit and be
+  // stopped by `pfc run` (seen as exit code 143 after the run). The coupler socket
+  // keeps its linger so that the last bye or error still leaves.
+  ~ZmqClient() override {
+    for (auto& entry : peer_sockets_)
+      if (entry.second) entry.second->set(zmq::sockopt::linger, 0);
+  }
+
   std::string data_endpoint() const override { return data_endpoint_; }
 
   void connect_peers(std::uint16_t self, const std::vector<PeerAddress>& peers) override {
