@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <regex>
 #include <string>
 
@@ -35,6 +36,26 @@ inline fs::path copy_case(const std::string& name, const std::string& tag) {
   fs::remove_all(dir);
   fs::copy(fs::path(PFC_SOURCE_DIR) / "cases" / name, dir, fs::copy_options::recursive);
   fs::remove_all(dir / "run");
+  return dir;
+}
+
+// The input files of cases/<name> only, in the temporary folder: the top-level
+// files given, dem/in.liggghts, fluid/0, fluid/system and fluid/constant's
+// dictionaries; no output of earlier runs in the source folder (time folders,
+// the mesh, logs, the long variants' fluid_* copies).
+inline fs::path copy_case_inputs(const std::string& name, const std::string& tag,
+                                 std::initializer_list<const char*> top_files) {
+  const fs::path src = fs::path(PFC_SOURCE_DIR) / "cases" / name;
+  const fs::path dir = fs::temp_directory_path() / ("pfc-" + name + "-" + tag + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "dem");
+  fs::create_directories(dir / "fluid" / "constant");
+  for (const char* f : top_files) fs::copy_file(src / f, dir / f);
+  fs::copy_file(src / "dem" / "in.liggghts", dir / "dem" / "in.liggghts");
+  fs::copy(src / "fluid" / "0", dir / "fluid" / "0", fs::copy_options::recursive);
+  fs::copy(src / "fluid" / "system", dir / "fluid" / "system", fs::copy_options::recursive);
+  for (const char* f : {"couplingProperties", "g", "transportProperties"})
+    fs::copy_file(src / "fluid" / "constant" / f, dir / "fluid" / "constant" / f);
   return dir;
 }
 

@@ -17,22 +17,6 @@ namespace {
 
 using namespace pfc::test;
 
-// The case's input files only (no time folders, logs or plots of earlier runs).
-fs::path copy_ergun_inputs() {
-  const fs::path src = fs::path(PFC_SOURCE_DIR) / "cases" / "ergun_bed";
-  const fs::path dir = fs::temp_directory_path() / ("pfc-ergun_bed-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir / "dem");
-  fs::create_directories(dir / "fluid" / "constant");
-  for (const char* f : {"case.yaml", "check"}) fs::copy_file(src / f, dir / f);
-  fs::copy_file(src / "dem" / "in.liggghts", dir / "dem" / "in.liggghts");
-  fs::copy(src / "fluid" / "0", dir / "fluid" / "0", fs::copy_options::recursive);
-  fs::copy(src / "fluid" / "system", dir / "fluid" / "system", fs::copy_options::recursive);
-  for (const char* f : {"couplingProperties", "g", "transportProperties"})
-    fs::copy_file(src / "fluid" / "constant" / f, dir / "fluid" / "constant" / f);
-  return dir;
-}
-
 double number_after(const std::string& text, const std::string& pattern) {
   std::smatch m;
   if (!std::regex_search(text, m, std::regex(pattern))) {
@@ -45,7 +29,7 @@ double number_after(const std::string& text, const std::string& pattern) {
 }  // namespace
 
 TEST(ErgunBed, PressureDropFollowsErgunThenCarriesTheBed) {
-  const fs::path dir = copy_ergun_inputs();
+  const fs::path dir = copy_case_inputs("ergun_bed", "run", {"case.yaml", "check"});
   const PfcRun run = run_pfc(dir / "case.yaml");
   ASSERT_EQ(run.exit_code, 0) << run.output;
 

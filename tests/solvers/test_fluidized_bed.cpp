@@ -74,23 +74,6 @@ Table read_columns(const fs::path& p) {
   return t;
 }
 
-// The case's input files only: no output of earlier runs in the source folder
-// (fluid_long/, fluid_0.6/, time folders, logs).
-fs::path copy_case_inputs(const std::string& tag) {
-  const fs::path src = fs::path(PFC_SOURCE_DIR) / "cases" / "fluidized_bed";
-  const fs::path dir = fs::temp_directory_path() / ("pfc-fluidized_bed-" + tag + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir / "dem");
-  fs::create_directories(dir / "fluid" / "constant");
-  fs::copy_file(src / "case.yaml", dir / "case.yaml");
-  fs::copy_file(src / "dem" / "in.liggghts", dir / "dem" / "in.liggghts");
-  fs::copy(src / "fluid" / "0", dir / "fluid" / "0", fs::copy_options::recursive);
-  fs::copy(src / "fluid" / "system", dir / "fluid" / "system", fs::copy_options::recursive);
-  for (const char* f : {"couplingProperties", "g", "transportProperties"})
-    fs::copy_file(src / "fluid" / "constant" / f, dir / "fluid" / "constant" / f);
-  return dir;
-}
-
 double value_in(const std::string& text, const std::string& pattern) {
   std::smatch m;
   if (!std::regex_search(text, m, std::regex(pattern))) {
@@ -103,7 +86,7 @@ double value_in(const std::string& text, const std::string& pattern) {
 }  // namespace
 
 TEST(FluidizedBed, ShortRunPressureDropCarriesTheBedWeight) {
-  const fs::path dir = copy_case_inputs("short");
+  const fs::path dir = pfc::test::copy_case_inputs("fluidized_bed", "short", {"case.yaml"});
 
   // The physics, read from the case itself (paper Table 2).
   const std::string dem = read_file(dir / "dem" / "in.liggghts");
