@@ -90,7 +90,7 @@ volVectorField KslUp
 
 // Cell pressure gradient (kinematic) from one consistent pressure per face
 // (seriesFaceInterpolation.H); the momentum equation and the particles'
-// pressure-gradient force (eq. 7) both use it. Registered as "gradp".
+// pressure-gradient force (eq. 7) both use it.
 volVectorField gradp
 (
     IOobject("gradp", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),

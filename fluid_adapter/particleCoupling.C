@@ -248,21 +248,12 @@ void ParticleCoupling::update_drag(const Foam::volVectorField& U, const Foam::vo
   KvCell.correctBoundaryConditions();
 }
 
-void ParticleCoupling::compute_forces(const Foam::volVectorField& U, const Foam::volScalarField& p,
+void ParticleCoupling::compute_forces(const Foam::volVectorField& U, const Foam::volVectorField& gradp,
                                       const Foam::volScalarField& Kcell, const Foam::volVectorField& KvCell,
                                       std::vector<double>& forces, std::vector<double>* implicit,
                                       CouplingReport& report) {
   const auto t0 = Clock::now();
   const std::size_t n = particles_.size();
-  // The solver's cell pressure gradient (consistent face pressures, pEqn.H), so that the
-  // pressure forces on fluid and particles add up to the boundary pressures; kinematic:
-  // times rho_f gives N/m3. fvc::grad(p) where no solver registered one.
-  const Foam::word gradpName("gradp");
-  const Foam::tmp<Foam::volVectorField> tgradp =
-      p.mesh().foundObject<Foam::volVectorField>(gradpName)
-          ? Foam::tmp<Foam::volVectorField>(p.mesh().lookupObject<Foam::volVectorField>(gradpName))
-          : Foam::fvc::grad(p);
-  const Foam::volVectorField& gradp = tgradp();
   Foam::tmp<Foam::volTensorField> gradGradp;
   if (linear_interpolation_) gradGradp = Foam::fvc::grad(gradp);
   const auto& centres = mesh_.C();

@@ -61,10 +61,13 @@ class ParticleCoupling {
   void update_drag(const Foam::volVectorField& U, const Foam::volScalarField& voidfraction,
                    Foam::volScalarField& Kcell, Foam::volVectorField& KvCell);
 
-  // Forces on the particles from the solved U and p (kinematic), written as
-  // [N, 3] rows: drag + pressure gradient (explicit coupling), or only the
-  // pressure gradient with Ksl and uf in `implicit` [N, 4] (implicit coupling).
-  void compute_forces(const Foam::volVectorField& U, const Foam::volScalarField& p, const Foam::volScalarField& Kcell,
+  // Forces on the particles from the solved U and the solver's cell pressure
+  // gradient gradp (kinematic; pEqn.H builds it from one consistent pressure per
+  // face, so the pressure forces on fluid and particles add up to the boundary
+  // pressures), written as [N, 3] rows: drag + pressure gradient (explicit
+  // coupling), or only the pressure gradient with Ksl and uf in `implicit` [N, 4]
+  // (implicit coupling).
+  void compute_forces(const Foam::volVectorField& U, const Foam::volVectorField& gradp, const Foam::volScalarField& Kcell,
                       const Foam::volVectorField& KvCell, std::vector<double>& forces, std::vector<double>* implicit,
                       CouplingReport& report);
 

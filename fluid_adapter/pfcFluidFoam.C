@@ -215,7 +215,7 @@ int main(int argc, char *argv[])
             }
 
             const auto& ps = coupling.particles();
-            coupling.compute_forces(U, p, Ksl, KslUp, forces, implicitDrag ? &implicitColumns : nullptr, report);
+            coupling.compute_forces(U, gradp, Ksl, KslUp, forces, implicitDrag ? &implicitColumns : nullptr, report);
             const std::string bad = firstNonFinite(forces.data(), ps.size(), 3, &ps.tag);
             if (!bad.empty())
                 throw pfc::UserError(fmt::format("participant 'fluid' computed a non-finite value in field "
