@@ -10,6 +10,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <array>
 #include <list>
 #include <vector>
 
@@ -273,20 +274,75 @@ class MpiClient final : public ClientTransport {
   // put the coupler's reading on the critical path), and this participant goes
   // on only once the coupler has taken it, which it does at once while it
   // traces (it polls actively).
-  void send_data(const protocol::Header& header, const void* payload, const std::vector<int>& consumers,
+  //
+  // A payload in chunks goes with a checksum trailer: each chunk is hashed just
+  // before it is posted, so the receiver's copy (over shared memory the
+  // receiver does the copying) reads it from cache while this process hashes
+  // the next one; the trailer follows the last chunk.
+  void send_data(const protocol::Header& header_in, const void* payload, const std::vector<int>& consumers,
                  bool copy_to_coupler) override {
+    protocol::Header header = header_in;
     std::vector<MPI_Request> requests;
-    std::vector<std::vector<std::byte>> heads(consumers.size() + 1);
-    if (copy_to_coupler) {
-      protocol::Header h = header;
-      h.receiver = protocol::kCoupler;
-      if (h.payload_bytes <= kEagerCopyBytes) send_in_eager_frames(h, payload);
-      else post(h, heads.back(), payload, coupler_, 0, requests);
+    if (header.payload_bytes <= kInlineBytes) {
+      header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
+      header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
+      std::vector<std::vector<std::byte>> heads(consumers.size() + 1);
+      if (copy_to_coupler) {
+        protocol::Header h = header;
+        h.receiver = protocol::kCoupler;
+        if (h.payload_bytes <= kEagerCopyBytes) send_in_eager_frames(h, payload);
+        else post(h, heads.back(), payload, coupler_, 0, requests);
+      }
+      for (std::size_t i = 0; i < consumers.size(); ++i) {
+        protocol::Header h = header;
+        h.receiver = static_cast<std::uint16_t>(consumers[i]);
+        post(h, heads[i], payload, job_.data, job_.leaders.at(consumers[i] + 1), requests);
+      }
+      wait_all(requests);
+      return;
     }
-    for (std::size_t i = 0; i < consumers.size(); ++i) {
+    header.flags |= protocol::kFlagChecksumTrailer;
+    header.payload_checksum = 0;
+    struct Receiver {
+      MPI_Comm comm;
+      int rank;
+      std::uint16_t index;        // header.receiver
+      std::size_t chunk_bytes;    // the coupler's copy: its pool's block size
+      std::array<std::byte, protocol::kHeaderSize> head{};
+    };
+    std::vector<Receiver> to;
+    if (copy_to_coupler) to.push_back({coupler_, 0, protocol::kCoupler, kChunkBytes});
+    for (int c : consumers)
+      to.push_back({job_.data, job_.leaders.at(c + 1), static_cast<std::uint16_t>(c), kPeerChunkBytes});
+    for (Receiver& r : to) {
       protocol::Header h = header;
-      h.receiver = static_cast<std::uint16_t>(consumers[i]);
-      post(h, heads[i], payload, job_.data, job_.leaders.at(consumers[i] + 1), requests);
+      h.receiver = r.index;
+      protocol::encode_header(h, r.head.data());
+      requests.emplace_back();
+      MPI_Isend(r.head.data(), protocol::kHeaderSize, MPI_BYTE, r.rank, kFrameTag, r.comm, &requests.back());
+    }
+    protocol::PayloadHasher hasher;
+    const auto* bytes = static_cast<const std::byte*>(payload);
+    const std::uint64_t total = header.payload_bytes;
+    for (std::uint64_t offset = 0; offset < total; offset += kChunkBytes) {
+      const std::uint64_t end = std::min<std::uint64_t>(offset + kChunkBytes, total);
+      hasher.update(bytes + offset, end - offset);
+      for (const Receiver& r : to) {
+        // Post every chunk of this receiver that ends within the bytes hashed so far.
+        if (end % r.chunk_bytes != 0 && end != total) continue;
+        const std::uint64_t begin = end == total ? (total - 1) / r.chunk_bytes * r.chunk_bytes : end - r.chunk_bytes;
+        requests.emplace_back();
+        MPI_Isend(const_cast<std::byte*>(bytes + begin), static_cast<int>(end - begin), MPI_BYTE, r.rank, kFrameTag,
+                  r.comm, &requests.back());
+      }
+      int flag = 0;  // progress: Open MPI moves the rendezvous of earlier chunks only inside MPI calls
+      MPI_Testall(static_cast<int>(requests.size()), requests.data(), &flag, MPI_STATUSES_IGNORE);
+    }
+    std::array<std::byte, protocol::kTrailerSize> trailer;
+    protocol::encode_trailer(hasher.digest(), trailer.data());
+    for (const Receiver& r : to) {
+      requests.emplace_back();
+      MPI_Isend(trailer.data(), protocol::kTrailerSize, MPI_BYTE, r.rank, kFrameTag, r.comm, &requests.back());
     }
     wait_all(requests);
   }
@@ -358,6 +414,13 @@ class MpiClient final : public ClientTransport {
     }
   }
 
+  // Chunks of a payload to a peer: each is one rendezvous (the receiver pins
+  // and copies it), so fewer, larger ones than ZeroMQ's frames; 4 MiB measured
+  // best for 1e7 doubles (docs/benchmarks.md). The coupler's copies keep
+  // kChunkBytes, the block size of the pool it receives into.
+  static constexpr std::size_t kPeerChunkBytes = std::size_t{4} << 20;
+  static_assert(kPeerChunkBytes % kChunkBytes == 0);
+
   // Open MPI's shared-memory eager limit is 4 KiB including its own header:
   // frames of kEagerFrameBytes go eagerly. Copies up to kEagerCopyBytes are
   // cut that fine (at most 17 frames).
@@ -378,14 +441,26 @@ class MpiClient final : public ClientTransport {
     wait_all(requests);
   }
 
-  // Polling with a backoff rather than MPI_Waitall: Open MPI's blocking wait spins a core.
+  // Polling with a backoff rather than MPI_Waitall: Open MPI's blocking wait
+  // spins a core. Each completed request counts as progress, so that a large
+  // message's chunks keep going at spinning speed (the backoff's sleeps would
+  // hold back the rendezvous of the next chunk).
   void wait_all(std::vector<MPI_Request>& requests) {
     Backoff backoff;
-    for (;;) {
-      int done = 0;
-      MPI_Testall(static_cast<int>(requests.size()), requests.data(), &done, MPI_STATUSES_IGNORE);
-      if (done) return;
-      backoff.idle();
+    std::vector<int> done(requests.size());
+    int left = static_cast<int>(requests.size());
+    for (std::size_t i = 0; i < requests.size(); ++i)
+      if (requests[i] == MPI_REQUEST_NULL) --left;
+    while (left > 0) {
+      int count = 0;
+      MPI_Testsome(static_cast<int>(requests.size()), requests.data(), &count, done.data(), MPI_STATUSES_IGNORE);
+      if (count == MPI_UNDEFINED) return;  // all inactive
+      if (count > 0) {
+        left -= count;
+        backoff.progressed();
+      } else {
+        backoff.idle();
+      }
     }
   }
 

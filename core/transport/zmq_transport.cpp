@@ -165,6 +165,8 @@ class PooledChunk {
   zmq::message_t message() const {
     return shared_message(Frame(std::shared_ptr<const void>(buffer_, buffer_.get()), buffer_.get(), size_));
   }
+  const std::byte* data() const { return buffer_.get(); }
+  std::size_t size() const { return size_; }
 
  private:
   std::shared_ptr<std::byte> buffer_;
@@ -240,9 +242,12 @@ class ZmqClient final : public ClientTransport {
     }
   }
 
-  void send_data(const protocol::Header& header, const void* payload, const std::vector<int>& consumers,
+  void send_data(const protocol::Header& header_in, const void* payload, const std::vector<int>& consumers,
                  bool copy_to_coupler) override {
+    protocol::Header header = header_in;
     if (header.payload_bytes <= kInlineBytes) {
+      header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
+      header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
       for (int c : consumers) {
         protocol::Header h = header;
         h.receiver = static_cast<std::uint16_t>(c);
@@ -255,6 +260,11 @@ class ZmqClient final : public ClientTransport {
       }
       return;
     }
+    // Chunks, then the checksum trailer: each chunk is hashed right after its
+    // copy into the pooled buffer, while it is in cache (no second pass over
+    // the payload before the header can go).
+    header.flags |= protocol::kFlagChecksumTrailer;
+    header.payload_checksum = 0;
     std::vector<zmq::socket_t*> to;
     for (int c : consumers) {
       protocol::Header h = header;
@@ -269,10 +279,15 @@ class ZmqClient final : public ClientTransport {
       send_header(coupler_, h);
     }
     const auto* bytes = static_cast<const std::byte*>(payload);
+    protocol::PayloadHasher hasher;
     for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kChunkBytes) {
       const PooledChunk chunk(bytes + offset, std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset));
+      hasher.update(chunk.data(), chunk.size());
       for (zmq::socket_t* s : to) s->send(chunk.message(), zmq::send_flags::none);
     }
+    std::byte trailer[protocol::kTrailerSize];
+    protocol::encode_trailer(hasher.digest(), trailer);
+    for (zmq::socket_t* s : to) s->send(zmq::message_t(trailer, sizeof trailer), zmq::send_flags::none);
   }
 
   bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {

@@ -281,7 +281,7 @@ void Participant::write(const std::string& field, protocol::ElementType type, co
   h.field = id;
   h.sync_point = current_.index;
   h.time = current_.time;
-  protocol::describe_payload(h, type, shape, data);
+  protocol::describe_shape(h, type, shape);  // the transport computes the checksum (send_data)
   const std::vector<int> consumers(out->to.begin(), out->to.end());
   transport_->send_data(h, data, consumers, welcome_.trace);
   written_[id] = static_cast<std::int64_t>(h.payload_bytes);

@@ -254,6 +254,16 @@ struct Coupler::State {
 
   void on_frame(int p, const Frame& frame) {
     Incoming& in = incoming[p];
+    if (in.active && in.remaining == 0) {  // a chunked payload is in: its checksum trailer
+      try {
+        in.header.payload_checksum = protocol::decode_trailer(in.header, frame.data(), frame.size());
+      } catch (const protocol::DecodeError& e) {
+        fail(fmt::format("participant '{}' sent a malformed message {}: {}", name(p), where(), e.what()));
+      }
+      in.header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);  // recorded as if in the header
+      complete(p);
+      return;
+    }
     if (in.active) {
       if (frame.size() > in.remaining)
         fail(fmt::format("participant '{}' sent {} payload bytes more than its {} message announced {}", name(p),
@@ -263,7 +273,7 @@ struct Coupler::State {
       if (in.header.kind != MessageKind::data)
         in.control.insert(in.control.end(), frame.data(), frame.data() + frame.size());
       in.remaining -= frame.size();
-      if (in.remaining == 0) complete(p);
+      if (in.remaining == 0 && !(in.header.flags & protocol::kFlagChecksumTrailer)) complete(p);
       return;
     }
     Header h;
@@ -288,6 +298,9 @@ struct Coupler::State {
     in.remaining = h.payload_bytes;
     in.hasher = std::make_unique<protocol::PayloadHasher>();
     if (h.kind == MessageKind::data) begin_data(p, h);
+    if (frame.size() > protocol::kHeaderSize && (h.flags & protocol::kFlagChecksumTrailer))
+      fail(fmt::format("participant '{}' sent a {} frame with its payload that announces a checksum trailer {}",
+                       name(p), protocol::to_string(h.kind), where()));
     if (frame.size() > protocol::kHeaderSize)  // header and payload in one frame: the payload is its rest
       on_frame(p, Frame(frame.owner(), frame.data() + protocol::kHeaderSize, frame.size() - protocol::kHeaderSize));
     else if (in.remaining == 0)

@@ -182,6 +182,24 @@ TEST(CoupledRun, MpiMpmdJobExchangesEveryValueBitwiseFor100Windows) {
   expect_trace_holds_what_was_sent(dir / "trace.h5", 100, 100000);
 }
 
+// Large arrays take the other framing paths: chunks with a checksum trailer,
+// over MPI 4 MiB chunks to the peers and 1 MiB ones to the coupler's trace
+// copy, and the receiver's hash on its HashWorker thread (from 4 MiB). 1.3e6
+// doubles (10.4 MB) make two whole peer chunks and a partial one.
+TEST(CoupledRun, LargeArraysArriveBitwiseOverZeroMqAndMpi) {
+  for (const std::string transport : {"zmq", "mpi"}) {
+    CaseOptions o;
+    o.transport = transport;
+    o.windows = 4;
+    o.elements = 1300000;
+    const auto dir = write_case("large-" + transport, o);
+    const auto r = run_pfc(dir);
+    ASSERT_EQ(r.exit_code, 0) << transport << ":\n" << r.output;
+    expect_dummies_checked_everything(dir, 4);
+    expect_trace_holds_what_was_sent(dir / "trace.h5", 4, 1300000);
+  }
+}
+
 TEST(CoupledRunFaults, KilledParticipantEndsTheRunNamingItWithAReadableTrace) {
   CaseOptions o;
   o.timeout = 5;

@@ -1,4 +1,4 @@
-// Wire protocol v1 (protocols/README.md): round trip and every malformed message.
+// Wire protocol v2 (protocols/README.md): round trip and every malformed message.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -128,9 +128,9 @@ TEST(Codec, WrongMagicIsAnError) {
 TEST(Codec, WrongVersionNamesBothVersions) {
   const auto values = iota_values(1);
   auto wire = encode_message(data_header(values), values.data());
-  poke<std::uint16_t>(wire, 4, 2);
+  poke<std::uint16_t>(wire, 4, 1);
   reseal(wire);
-  expect_decode_error(wire, "protocol version 2 received, this build speaks version 1");
+  expect_decode_error(wire, "protocol version 1 received, this build speaks version 2");
 }
 
 TEST(Codec, CorruptedHeaderFailsItsChecksum) {
@@ -245,4 +245,77 @@ TEST(Handshake, MalformedHelloNamesTheProblem) {
   } catch (const DecodeError& e) {
     EXPECT_NE(std::string(e.what()).find("lacks the key 'role'"), std::string::npos) << e.what();
   }
+}
+
+// Checksum trailer (kFlagChecksumTrailer): the flag's rules in the header, the
+// trailer frame itself, and the whole-message form, which carries its checksum
+// in the header.
+TEST(Codec, UnknownHeaderFlagsAreRefused) {
+  const auto values = iota_values(4);
+  auto wire = encode_message(data_header(values), values.data());
+  poke<std::uint16_t>(wire, 34, 0x0004);
+  reseal(wire);
+  expect_decode_error(wire, "unknown header flags 0x0004");
+}
+
+TEST(Codec, ATrailerNeedsAPayloadAndAZeroHeaderChecksum) {
+  Header h;
+  h.kind = MessageKind::data;
+  h.flags = kFlagChecksumTrailer;
+  std::byte wire[kHeaderSize];
+  encode_header(h, wire);  // no payload
+  EXPECT_THROW(decode_header(wire, kHeaderSize), DecodeError);
+  const auto values = iota_values(4);
+  h = data_header(values);  // a payload checksum in the header
+  h.flags = kFlagChecksumTrailer;
+  encode_header(h, wire);
+  try {
+    decode_header(wire, kHeaderSize);
+    FAIL() << "a trailer flag with a header checksum was accepted";
+  } catch (const DecodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("needs a payload and 0"), std::string::npos) << e.what();
+  }
+  h.payload_checksum = 0;
+  encode_header(h, wire);
+  EXPECT_EQ(decode_header(wire, kHeaderSize).flags, kFlagChecksumTrailer);
+}
+
+TEST(Codec, TrailerRoundTripAndMalformedTrailers) {
+  const auto values = iota_values(10);
+  Header h = data_header(values);
+  const std::uint64_t sum = h.payload_checksum;
+  h.payload_checksum = 0;
+  h.flags = kFlagChecksumTrailer;
+  std::byte t[kTrailerSize];
+  encode_trailer(sum, t);
+  EXPECT_EQ(std::memcmp(t, "PFCT", 4), 0);
+  EXPECT_EQ(decode_trailer(h, t, sizeof t), sum);
+  EXPECT_THROW(decode_trailer(h, t, sizeof t - 1), DecodeError);  // truncated
+  t[0] = std::byte{'X'};
+  try {
+    decode_trailer(h, t, sizeof t);
+    FAIL() << "a trailer with a wrong magic was accepted";
+  } catch (const DecodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("announced a checksum trailer"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sync point 41"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Codec, AWholeMessageCannotAnnounceATrailer) {
+  const auto values = iota_values(4);
+  Header h = data_header(values);
+  h.payload_checksum = 0;
+  h.flags = kFlagChecksumTrailer;
+  const auto wire = encode_message(h, values.data());
+  expect_decode_error(wire, "whole message carries its payload checksum in the header");
+}
+
+TEST(Codec, DescribeShapeLeavesTheChecksumToTheTransport) {
+  const auto values = iota_values(6);
+  Header h;
+  describe_shape(h, ElementType::f64, {2, 3});
+  EXPECT_EQ(h.payload_bytes, 48u);
+  EXPECT_EQ(h.payload_checksum, 0u);
+  describe_payload(h, ElementType::f64, {2, 3}, values.data());
+  EXPECT_EQ(h.payload_checksum, checksum(values.data(), 48));
 }

@@ -5,10 +5,12 @@
 
 #include <cstring>
 #include <map>
+#include <memory>
 #include <vector>
 
 #include "pfc/protocol/codec.hpp"
 #include "pfc/transport/buffer_pool.hpp"
+#include "pfc/transport/hash_worker.hpp"
 #include "pfc/transport/message_assembler.hpp"
 
 namespace {
@@ -138,6 +140,94 @@ TEST(MessageAssembler, RefusesWhatDoesNotFit) {
     bad[1] = 7;
     EXPECT_THROW(feed(a, 0, bad.data(), 24, sink, got), DecodeError);
   }
+}
+
+// A chunked payload whose checksum follows in a trailer, as the transports send
+// data: small (hashed in place) and large (on the HashWorker, from
+// kBackgroundHashBytes), with the header handed out carrying the checksum.
+void expect_trailer_message_arrives(std::size_t doubles, std::size_t chunk_bytes) {
+  MessageAssembler a({0});
+  std::vector<double> x(doubles);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.25 * i - 3;
+  Header h = data_header(0, x);
+  const std::uint64_t sum = h.payload_checksum;
+  h.payload_checksum = 0;
+  h.flags = pfc::protocol::kFlagChecksumTrailer;
+  std::vector<double> out(doubles);
+  auto sink = [&](const Header&) { return reinterpret_cast<std::byte*>(out.data()); };
+  Header got;
+  const auto f = header_frame(h);
+  EXPECT_FALSE(feed(a, 0, f.data(), f.size(), sink, got));
+  const auto* p = reinterpret_cast<const std::byte*>(x.data());
+  for (std::size_t o = 0; o < h.payload_bytes; o += chunk_bytes)
+    EXPECT_FALSE(feed(a, 0, p + o, std::min(chunk_bytes, h.payload_bytes - o), sink, got)) << "at byte " << o;
+  std::byte t[pfc::protocol::kTrailerSize];
+  pfc::protocol::encode_trailer(sum, t);
+  ASSERT_TRUE(feed(a, 0, t, sizeof t, sink, got));
+  EXPECT_EQ(got.payload_checksum, sum);
+  EXPECT_EQ(got.flags, 0);
+  EXPECT_EQ(std::memcmp(out.data(), x.data(), h.payload_bytes), 0);
+}
+
+TEST(MessageAssembler, ChecksumTrailerCompletesASmallChunkedMessage) { expect_trailer_message_arrives(5000, 4096); }
+
+TEST(MessageAssembler, ChecksumTrailerCompletesALargeMessageHashedOnTheWorker) {
+  static_assert(pfc::transport::kBackgroundHashBytes < 8 * 1500000);
+  expect_trailer_message_arrives(1500000, std::size_t{1} << 20);
+}
+
+TEST(MessageAssembler, RefusesABadOrMissingTrailer) {
+  for (const std::size_t doubles : {std::size_t{64}, std::size_t{1} << 20}) {  // in place, on the worker
+    std::vector<double> x(doubles, 1.0);
+    Header h = data_header(0, x);
+    const std::uint64_t sum = h.payload_checksum;
+    h.payload_checksum = 0;
+    h.flags = pfc::protocol::kFlagChecksumTrailer;
+    std::vector<double> out(doubles);
+    auto sink = [&](const Header&) { return reinterpret_cast<std::byte*>(out.data()); };
+    const auto f = header_frame(h);
+    Header got;
+    {  // the next message's header where the trailer belongs
+      MessageAssembler a({0});
+      EXPECT_FALSE(feed(a, 0, f.data(), f.size(), sink, got));
+      EXPECT_FALSE(feed(a, 0, x.data(), h.payload_bytes, sink, got));
+      EXPECT_THROW(feed(a, 0, f.data(), f.size(), sink, got), DecodeError);
+    }
+    {  // a trailer whose checksum does not match the payload
+      MessageAssembler a({0});
+      EXPECT_FALSE(feed(a, 0, f.data(), f.size(), sink, got));
+      EXPECT_FALSE(feed(a, 0, x.data(), h.payload_bytes, sink, got));
+      std::byte t[pfc::protocol::kTrailerSize];
+      pfc::protocol::encode_trailer(sum ^ 1, t);
+      try {
+        feed(a, 0, t, sizeof t, sink, got);
+        FAIL() << "a wrong trailer checksum was accepted";
+      } catch (const DecodeError& e) {
+        EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+      }
+    }
+    {  // given up half-way: the assembler waits for its worker before the buffer goes
+      auto a = std::make_unique<MessageAssembler>(std::vector<std::uint16_t>{0});
+      EXPECT_FALSE(feed(*a, 0, f.data(), f.size(), sink, got));
+      EXPECT_FALSE(feed(*a, 0, x.data(), h.payload_bytes / 2, sink, got));
+      a.reset();
+    }
+  }
+}
+
+TEST(HashWorker, InterleavedJobsGiveTheOneShotChecksums) {
+  pfc::transport::HashWorker w;
+  std::vector<std::byte> x(3 << 20), y(5 << 20);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<std::byte>(i * 7);
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = static_cast<std::byte>(i * 13 + 1);
+  auto jx = w.start(), jy = w.start();
+  const std::size_t c = 1 << 20;
+  for (std::size_t o = 0; o < y.size(); o += c) {
+    if (o < x.size()) w.add(jx, x.data() + o, std::min(c, x.size() - o));
+    w.add(jy, y.data() + o, std::min(c, y.size() - o));
+  }
+  EXPECT_EQ(w.digest(jx), pfc::protocol::checksum(x.data(), x.size()));
+  EXPECT_EQ(w.digest(jy), pfc::protocol::checksum(y.data(), y.size()));
 }
 
 TEST(BufferPool, ReusesReturnedBlocksAndKeepsABoundedNumber) {

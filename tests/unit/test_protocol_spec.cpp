@@ -1,5 +1,6 @@
-// protocols/README.md is the specification: its layout table is read here and
-// every field of an encoded header must sit at the offset and size it gives.
+// protocols/README.md is the specification: its layout tables (the header's and
+// the checksum trailer's) are read here and every field of an encoded header
+// and trailer must sit at the offset and size they give.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -16,13 +17,16 @@ struct Row {
   std::size_t offset, size;
 };
 
-std::map<std::string, Row> layout_from_readme() {
+// The rows of the layout table in the README's section `## <section>`.
+std::map<std::string, Row> layout_from_readme(const std::string& section) {
   std::ifstream in(std::string(PFC_SOURCE_DIR) + "/protocols/README.md");
   std::map<std::string, Row> rows;
   const std::regex row(R"(^\| (\d+) \| (\d+) \| (\w+) \| (\w+) \|)");
+  bool inside = false;
   for (std::string line; std::getline(in, line);) {
+    if (line.rfind("## ", 0) == 0) inside = line == "## " + section;
     std::smatch m;
-    if (std::regex_search(line, m, row)) rows[m[3]] = {std::stoul(m[1]), std::stoul(m[2])};
+    if (inside && std::regex_search(line, m, row)) rows[m[3]] = {std::stoul(m[1]), std::stoul(m[2])};
   }
   return rows;
 }
@@ -35,7 +39,7 @@ std::uint64_t read_le(const std::byte* p, std::size_t size) {
 }  // namespace
 
 TEST(ProtocolSpec, ReadmeLayoutMatchesTheCodecByteForByte) {
-  const auto rows = layout_from_readme();
+  const auto rows = layout_from_readme("Header layout");
   ASSERT_EQ(rows.size(), 19u) << "the layout table in protocols/README.md lost rows";
   std::size_t end = 0;
   for (const auto& [name, r] : rows) end = std::max(end, r.offset + r.size);
@@ -72,4 +76,17 @@ TEST(ProtocolSpec, ReadmeLayoutMatchesTheCodecByteForByte) {
   EXPECT_EQ(read_le(wire + rows.at("payload_checksum").offset, 8), checksum(v.data(), 48));
   EXPECT_EQ(read_le(wire + rows.at("header_checksum").offset, 8), checksum(wire, 88));
   EXPECT_EQ(rows.at("header_checksum").offset, 88u);
+}
+
+TEST(ProtocolSpec, ReadmeTrailerLayoutMatchesTheCodec) {
+  const auto rows = layout_from_readme("Checksum trailer");
+  ASSERT_EQ(rows.size(), 3u) << "the trailer table in protocols/README.md lost rows";
+  std::size_t end = 0;
+  for (const auto& [name, r] : rows) end = std::max(end, r.offset + r.size);
+  EXPECT_EQ(end, kTrailerSize);
+  std::byte t[kTrailerSize];
+  encode_trailer(0x0102030405060708ull, t);
+  EXPECT_EQ(read_le(t + rows.at("magic").offset, 4), kTrailerMagic);
+  EXPECT_EQ(read_le(t + rows.at("reserved").offset, 4), 0u);
+  EXPECT_EQ(read_le(t + rows.at("payload_checksum").offset, 8), 0x0102030405060708ull);
 }

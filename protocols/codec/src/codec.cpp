@@ -88,6 +88,7 @@ Header decode_header(const std::byte* in, std::size_t size, const DecodeLimits& 
   h.rank = get<std::uint8_t>(in, kOffRank);
   if (h.rank > kMaxRank) throw DecodeError(fmt::format("rank {} exceeds the maximum {}", h.rank, kMaxRank));
   h.flags = get<std::uint16_t>(in, kOffFlags);
+  if (h.flags & ~kKnownFlags) throw DecodeError(fmt::format("unknown header flags 0x{:04x}", h.flags & ~kKnownFlags));
   if (get<std::uint32_t>(in, kOffReserved) != 0) throw DecodeError("reserved header bytes 36..39 are not zero");
   for (int i = 0; i < kMaxRank; ++i) {
     h.shape[i] = get<std::uint64_t>(in, kOffShape + 8 * i);
@@ -96,6 +97,10 @@ Header decode_header(const std::byte* in, std::size_t size, const DecodeLimits& 
   }
   h.payload_bytes = get<std::uint64_t>(in, kOffPayloadBytes);
   h.payload_checksum = get<std::uint64_t>(in, kOffPayloadChecksum);
+  if ((h.flags & kFlagChecksumTrailer) && (h.payload_bytes == 0 || h.payload_checksum != 0))
+    throw DecodeError(fmt::format("a checksum trailer is announced for a message with {} payload bytes and header "
+                                  "payload checksum 0x{:016x} (needs a payload and 0)", h.payload_bytes,
+                                  h.payload_checksum));
   if (h.payload_bytes > limits.max_payload_bytes)
     throw DecodeError(fmt::format("payload of {} bytes exceeds the limit of {} bytes", h.payload_bytes,
                                   limits.max_payload_bytes));
@@ -136,7 +141,21 @@ void verify_payload_checksum(const Header& h, std::uint64_t computed) {
                                   h.payload_bytes, to_string(h.kind), h.field, h.sync_point, h.payload_checksum, computed));
 }
 
-void describe_payload(Header& h, ElementType type, const std::vector<std::uint64_t>& shape, const void* data) {
+void encode_trailer(std::uint64_t payload_checksum, std::byte* out) {
+  put(out, 0, kTrailerMagic);
+  put(out, 4, std::uint32_t{0});
+  put(out, 8, payload_checksum);
+}
+
+std::uint64_t decode_trailer(const Header& h, const std::byte* in, std::size_t size) {
+  if (size != kTrailerSize || get<std::uint32_t>(in, 0) != kTrailerMagic || get<std::uint32_t>(in, 4) != 0)
+    throw DecodeError(fmt::format("the {} message (field {}, sync point {}) announced a checksum trailer after its {} "
+                                  "payload bytes, but the next frame ({} bytes) is not one",
+                                  to_string(h.kind), h.field, h.sync_point, h.payload_bytes, size));
+  return get<std::uint64_t>(in, 8);
+}
+
+void describe_shape(Header& h, ElementType type, const std::vector<std::uint64_t>& shape) {
   if (shape.size() > static_cast<std::size_t>(kMaxRank))
     throw std::invalid_argument(fmt::format("an array of rank {} cannot be sent (at most {})", shape.size(), kMaxRank));
   h.element_type = type;
@@ -149,7 +168,12 @@ void describe_payload(Header& h, ElementType type, const std::vector<std::uint64
   }
   if (type == ElementType::none) bytes = 0;
   h.payload_bytes = bytes;
-  h.payload_checksum = checksum(data, bytes);
+  h.payload_checksum = 0;
+}
+
+void describe_payload(Header& h, ElementType type, const std::vector<std::uint64_t>& shape, const void* data) {
+  describe_shape(h, type, shape);
+  h.payload_checksum = checksum(data, h.payload_bytes);
 }
 
 std::vector<std::byte> encode_message(const Header& h, const void* payload) {
@@ -162,6 +186,9 @@ std::vector<std::byte> encode_message(const Header& h, const void* payload) {
 Message decode_message(const std::byte* data, std::size_t size, const DecodeLimits& limits) {
   Message m;
   m.header = decode_header(data, size, limits);
+  if (m.header.flags & kFlagChecksumTrailer)
+    throw DecodeError("a whole message carries its payload checksum in the header; the checksum trailer flag is for "
+                      "chunked frames");
   const std::size_t have = size - kHeaderSize;
   if (have < m.header.payload_bytes)
     throw DecodeError(fmt::format("truncated payload: {} of {} bytes", have, m.header.payload_bytes));

@@ -3,8 +3,12 @@
 // participant receives from the coupler and from every peer that produces a
 // field it needs; their frames interleave, but each sender's frames arrive in
 // order. Each payload chunk goes straight to its place in the receiver's buffer
-// (the PayloadSink) and is hashed as it arrives, so the checksum is ready when
-// the last chunk is.
+// (the PayloadSink) and is hashed as it arrives (a large payload on a
+// HashWorker thread, overlapping the next chunks' transfer), so the checksum
+// is ready soon after the last chunk. A message flagged with a checksum
+// trailer (protocols/README.md) completes with the trailer frame after its
+// last chunk; the header handed out then carries the trailer's checksum and no
+// flag, as if it had come in the header.
 //
 // Use: `place()` says where a frame of `bytes` from `source` goes; the
 // transport copies (or MPI-receives) it there and calls `arrived()`, which is
@@ -15,6 +19,7 @@
 #include <vector>
 
 #include "pfc/protocol/codec.hpp"
+#include "pfc/transport/hash_worker.hpp"
 #include "pfc/transport/transport.hpp"
 
 namespace pfc::transport {
@@ -23,6 +28,9 @@ class MessageAssembler {
  public:
   // `senders[s]` is the header.sender a message from source s must carry.
   explicit MessageAssembler(std::vector<std::uint16_t> senders);
+  ~MessageAssembler();
+  MessageAssembler(MessageAssembler&&) = default;
+  MessageAssembler& operator=(MessageAssembler&&);
 
   std::byte* place(std::size_t source, std::size_t bytes);
   // Throws protocol::DecodeError for a malformed header, a wrong sender, more
@@ -33,15 +41,20 @@ class MessageAssembler {
 
  private:
   struct Partial {
-    bool active = false;  // header in, payload pending
+    bool active = false;  // header in, payload (or its trailer) pending
     protocol::Header header;
     std::byte* out = nullptr;
     std::uint64_t offset = 0;
-    std::unique_ptr<protocol::PayloadHasher> hasher;
-    std::vector<std::byte> head;  // the header frame (any size, checked in arrived())
+    std::unique_ptr<protocol::PayloadHasher> hasher;  // small payloads: hashed in place
+    std::shared_ptr<HashWorker::Job> background;      // large payloads: hashed on worker_
+    std::vector<std::byte> head;  // the header frame, or the trailer (checked in arrived())
   };
+  std::uint64_t payload_digest(Partial& p);
+  void reset(Partial& p);
+
   std::vector<std::uint16_t> senders_;
   std::vector<Partial> partial_;
+  std::unique_ptr<HashWorker> worker_ = std::make_unique<HashWorker>();  // movable assembler
 };
 
 }  // namespace pfc::transport

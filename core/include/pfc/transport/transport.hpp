@@ -58,8 +58,11 @@ class ClientTransport {
   virtual void connect_peers(std::uint16_t self, const std::vector<PeerAddress>& peers) = 0;
   // Sends a data message straight to each participant in `consumers` (the header's
   // receiver set to each) and, when `copy_to_coupler`, the same bytes to the
-  // coupler for its trace (receiver = coupler). Returns when the caller may
-  // reuse `payload`.
+  // coupler for its trace (receiver = coupler). The transport computes the
+  // payload checksum (the header's payload_checksum is ignored): in the header
+  // for a payload in the header's frame, in a checksum trailer after chunks, so
+  // that the hashing overlaps the transfer. Returns when the caller may reuse
+  // `payload`.
   virtual void send_data(const protocol::Header& header, const void* payload, const std::vector<int>& consumers,
                          bool copy_to_coupler) = 0;
 

@@ -50,10 +50,18 @@ class PayloadHasher {
 // Throws DecodeError when the payload's checksum is not the header's.
 void verify_payload_checksum(const Header& header, std::uint64_t computed);
 
-// Sets element type, rank, shape, payload_bytes and payload_checksum of a header
-// for an array of `count` elements (rank 1) or the given shape.
+// Sets element type, rank, shape and payload_bytes of a header for an array of
+// the given shape; payload_checksum 0 (describe_shape: the transport computes
+// it, ClientTransport::send_data) or the payload's XXH3-64 (describe_payload).
+void describe_shape(Header& header, ElementType type, const std::vector<std::uint64_t>& shape);
 void describe_payload(Header& header, ElementType type, const std::vector<std::uint64_t>& shape,
                       const void* data);
+
+// The checksum trailer (kFlagChecksumTrailer): 16 bytes after a chunked payload.
+// decode_trailer throws DecodeError naming the message when `size` bytes are
+// not a trailer.
+void encode_trailer(std::uint64_t payload_checksum, std::byte* out);
+std::uint64_t decode_trailer(const Header& header, const std::byte* data, std::size_t size);
 
 // A whole message in one contiguous buffer: the form used by traces, tests and the fuzzer.
 struct Message {
