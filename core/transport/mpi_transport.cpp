@@ -7,11 +7,14 @@
 // per connection.
 #include <fmt/format.h>
 #include <mpi.h>
+#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <cstring>
 #include <array>
+#include <deque>
 #include <list>
+#include <tuple>
 #include <vector>
 
 #include "pfc/core/assert.hpp"
@@ -21,6 +24,8 @@
 #include "pfc/transport/message_assembler.hpp"
 #include "pfc/transport/transport_registry.hpp"
 #include "pfc/transport/wait.hpp"
+#include "mpi_pending_sends.hpp"
+#include "mpi_trace_copies.hpp"
 
 namespace pfc::transport {
 namespace {
@@ -89,13 +94,15 @@ JobLayout job_layout() {
   return j;
 }
 
-bool probe(MPI_Comm comm, MPI_Message& message, int& bytes, int* source = nullptr) {
+bool probe(MPI_Comm comm, MPI_Message& message, int& bytes, int* source = nullptr, int tag = kFrameTag,
+           int* got_tag = nullptr) {
   int flag = 0;
   MPI_Status status;
-  MPI_Improbe(MPI_ANY_SOURCE, kFrameTag, comm, &flag, &message, &status);
+  MPI_Improbe(MPI_ANY_SOURCE, tag, comm, &flag, &message, &status);
   if (!flag) return false;
   MPI_Get_count(&status, MPI_BYTE, &bytes);
   if (source) *source = status.MPI_SOURCE;
+  if (got_tag) *got_tag = status.MPI_TAG;
   return true;
 }
 
@@ -114,41 +121,9 @@ Frame receive_frame(MPI_Message& message, int bytes) {
   return Frame(std::shared_ptr<const void>(buffer, p), p, static_cast<std::size_t>(bytes));
 }
 
-// Sends still under way, with the bytes they read from.
-class PendingSends {
- public:
-  void add(MPI_Request request, std::shared_ptr<const void> owner, std::size_t bytes) {
-    pending_.push_back({request, std::move(owner), bytes});
-    bytes_ += bytes;
-  }
-  void progress() {
-    for (auto it = pending_.begin(); it != pending_.end();) {
-      int done = 0;
-      MPI_Test(&it->request, &done, MPI_STATUS_IGNORE);
-      if (done) {
-        bytes_ -= it->bytes;
-        it = pending_.erase(it);
-      } else {
-        ++it;
-      }
-    }
-  }
-  bool empty() const { return pending_.empty(); }
-  std::size_t bytes() const { return bytes_; }
-
- private:
-  struct Pending {
-    MPI_Request request;
-    std::shared_ptr<const void> owner;  // keeps the bytes alive until MPI is done with them
-    std::size_t bytes;
-  };
-  std::list<Pending> pending_;
-  std::size_t bytes_ = 0;
-};
-
 class MpiHub final : public HubTransport {
  public:
-  explicit MpiHub(const HubOptions& options) : wait_(options.trace ? kTracingWait : kLazyWait) {
+  explicit MpiHub(const HubOptions& options) {
     mpi_session();
     job_ = job_layout();
     const int n = static_cast<int>(options.participants.size());
@@ -178,21 +153,28 @@ class MpiHub final : public HubTransport {
     pending_.add(request, frame.owner(), frame.size());
   }
 
-  // The coupler is off the data path: without a trace it polls lazily
-  // (kLazyWait) so that the participants exchanging data keep the cores; with
-  // one it takes the trace copies at once (a sender's consumers get the data
-  // once the coupler has its copy), yielding the core between polls.
+  // The coupler is off the data path: it polls lazily (kLazyWait) so that the
+  // participants exchanging data keep the cores. Trace copies do not wait for
+  // it either (MpiTraceCopies): they come in batches (tag kBatchTag), whose
+  // frames are handed out one by one, in order, before anything later from
+  // that participant (MPI matches one sender's messages in order across tags).
   bool receive(Milliseconds timeout, int& participant, Frame& frame) override {
+    if (!batched_.empty()) {
+      std::tie(participant, frame) = batched_.front();
+      batched_.pop_front();
+      return true;
+    }
     MPI_Message message;
-    int bytes = 0;
+    int bytes = 0, tag = 0;
     const std::size_t n = peers_.size();
+    const WaitPolicy policy = Clock::now() < eager_until_ ? kEagerWait : kLazyWait;
     const bool got = wait_until(
         Clock::now() + timeout,
         [&] {
           pending_.progress();
           for (std::size_t k = 0; k < n; ++k) {
             const std::size_t i = (next_ + k) % n;  // round robin: no participant starves the others
-            if (probe(peers_[i], message, bytes)) {
+            if (probe(peers_[i], message, bytes, nullptr, MPI_ANY_TAG, &tag)) {
               participant = static_cast<int>(i);
               next_ = (i + 1) % n;
               return true;
@@ -200,9 +182,25 @@ class MpiHub final : public HubTransport {
           }
           return false;
         },
-        wait_);
+        policy);
     if (!got) return false;
     frame = receive_frame(message, bytes);
+    // A header alone or a chunk: a large trace copy, whose producer waits until
+    // it is taken. Poll actively while they come.
+    if (tag != kBatchTag && (bytes == static_cast<int>(protocol::kHeaderSize) || bytes > kEagerFrameBytes))
+      eager_until_ = Clock::now() + kEagerPeriod;
+    if (tag != kBatchTag) return true;
+    std::vector<Frame> frames;
+    try {
+      frames = split_trace_batch(frame);
+    } catch (const protocol::DecodeError& e) {
+      throw UserError(fmt::format("transport mpi: participant {} sent a malformed batch of trace copies: {}",
+                                  participant, e.what()));
+    }
+    for (Frame& f : frames) batched_.emplace_back(participant, std::move(f));
+    if (batched_.empty()) return receive(timeout, participant, frame);  // an empty batch: nothing to hand out
+    std::tie(participant, frame) = batched_.front();
+    batched_.pop_front();
     return true;
   }
 
@@ -217,12 +215,16 @@ class MpiHub final : public HubTransport {
   }
 
  private:
-  static constexpr WaitPolicy kTracingWait{std::chrono::microseconds(0), std::chrono::microseconds(5000),
-                                          std::chrono::microseconds(5)};
-  WaitPolicy wait_;
+  // Polling while large trace copies come: no sleeps, sched_yield between polls.
+  static constexpr WaitPolicy kEagerWait{std::chrono::microseconds(0), std::chrono::microseconds(5000),
+                                        std::chrono::microseconds(5)};
+  static constexpr auto kEagerPeriod = std::chrono::milliseconds(20);
+  static constexpr int kEagerFrameBytes = 4096;  // larger frames are chunks of a large copy
+  Clock::time_point eager_until_{};
   JobLayout job_;
+  std::deque<std::pair<int, Frame>> batched_;  // frames of received trace batches, not handed out yet
   std::vector<MPI_Comm> peers_;
-  PendingSends pending_;
+  MpiPendingSends pending_;
   std::size_t next_ = 0;
 };
 
@@ -240,8 +242,12 @@ class MpiClient final : public ClientTransport {
     for (std::size_t i = 0; i < participants_; ++i) senders.push_back(static_cast<std::uint16_t>(i));
     senders.push_back(protocol::kCoupler);
     assembler_ = MessageAssembler(senders);
+    copies_ = std::make_unique<MpiTraceCopies>(coupler_, kFrameTag);
   }
   ~MpiClient() override {
+    if (!copies_->finish(std::chrono::milliseconds(5000)))
+      spdlog::warn("participant '{}': the coupler did not take its last trace copies within 5 s", name_);
+    copies_.reset();
     MPI_Comm_free(&coupler_);
     MPI_Comm_free(&job_.data);
     MPI_Comm_free(&job_.local);
@@ -258,22 +264,22 @@ class MpiClient final : public ClientTransport {
     peers_connected_ = true;
   }
 
+  // Trace copies still in the batch go first: the coupler must have them before
+  // the ack that completes their window.
   void send(const protocol::Header& header, const void* payload) override {
+    copies_->ship();
     std::vector<MPI_Request> requests;
     std::vector<std::byte> head;
     post(header, head, payload, coupler_, 0, requests);
     wait_all(requests);
   }
 
-  // A pending send of a process that is gone is lost, and mpirun stops the
-  // whole job when one process dies. So that whatever a consumer acts on (e.g.
-  // starts the window in which it dies) is in the coupler's hands, small trace
-  // copies go first, in frames below MPI's eager limit: they are complete as
-  // soon as they are in the coupler's shared-memory queue, with no wait for the
-  // coupler. Larger copies go at the same time as the data (a copy first would
-  // put the coupler's reading on the critical path), and this participant goes
-  // on only once the coupler has taken it, which it does at once while it
-  // traces (it polls actively).
+  // The data goes straight to the consumers. A trace copy of a payload that
+  // travels in the header's frame goes into copies_' batch (MpiTraceCopies),
+  // without waiting for the coupler; a larger copy goes with the data's chunks
+  // and this participant goes on once the coupler has taken it (it polls
+  // actively while such copies come, MpiHub::receive): copying it aside
+  // instead would cost a copy of the whole array.
   //
   // A payload in chunks goes with a checksum trailer: each chunk is hashed just
   // before it is posted, so the receiver's copy (over shared memory the
@@ -284,15 +290,14 @@ class MpiClient final : public ClientTransport {
     protocol::Header header = header_in;
     std::vector<MPI_Request> requests;
     if (header.payload_bytes <= kInlineBytes) {
-      header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
-      header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
-      std::vector<std::vector<std::byte>> heads(consumers.size() + 1);
       if (copy_to_coupler) {
         protocol::Header h = header;
         h.receiver = protocol::kCoupler;
-        if (h.payload_bytes <= kEagerCopyBytes) send_in_eager_frames(h, payload);
-        else post(h, heads.back(), payload, coupler_, 0, requests);
+        copies_->add(h, payload);
       }
+      header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
+      header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
+      std::vector<std::vector<std::byte>> heads(consumers.size());
       for (std::size_t i = 0; i < consumers.size(); ++i) {
         protocol::Header h = header;
         h.receiver = static_cast<std::uint16_t>(consumers[i]);
@@ -306,12 +311,15 @@ class MpiClient final : public ClientTransport {
     struct Receiver {
       MPI_Comm comm;
       int rank;
-      std::uint16_t index;        // header.receiver
-      std::size_t chunk_bytes;    // the coupler's copy: its pool's block size
+      std::uint16_t index;  // header.receiver
+      std::size_t chunk_bytes;
       std::array<std::byte, protocol::kHeaderSize> head{};
     };
     std::vector<Receiver> to;
-    if (copy_to_coupler) to.push_back({coupler_, 0, protocol::kCoupler, kChunkBytes});
+    if (copy_to_coupler) {
+      copies_->ship();  // earlier copies first
+      to.push_back({coupler_, 0, protocol::kCoupler, kChunkBytes});  // the block size of the coupler's pool
+    }
     for (int c : consumers)
       to.push_back({job_.data, job_.leaders.at(c + 1), static_cast<std::uint16_t>(c), kPeerChunkBytes});
     for (Receiver& r : to) {
@@ -348,8 +356,10 @@ class MpiClient final : public ClientTransport {
   }
 
   bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {
+    copies_->progress();
     const auto deadline = Clock::now() + timeout;
     Backoff backoff;
+    auto idle_since = Clock::now();
     for (;;) {
       MPI_Message message;
       int bytes = 0, rank = 0;
@@ -361,14 +371,20 @@ class MpiClient final : public ClientTransport {
         PFC_ASSERT(source >= 0, "participant '{}': data from the coupler's rank {}", name_, rank);
         if (take(static_cast<std::size_t>(source), message, bytes, sink, header)) return true;
         backoff.progressed();
+        idle_since = Clock::now();
         continue;
       }
       if (probe(coupler_, message, bytes)) {
         if (take(participants_, message, bytes, sink, header)) return true;
         backoff.progressed();
+        idle_since = Clock::now();
         continue;
       }
-      if (Clock::now() >= deadline) return false;
+      const auto now = Clock::now();
+      if (now >= deadline) return false;
+      // Waiting longer than a quick exchange takes: the trace copies go now
+      // rather than with the next ack (a crash meanwhile would lose them).
+      if (now - idle_since > kShipAfterIdle) copies_->ship();
       backoff.idle();
     }
   }
@@ -419,27 +435,8 @@ class MpiClient final : public ClientTransport {
   // best for 1e7 doubles (docs/benchmarks.md). The coupler's copies keep
   // kChunkBytes, the block size of the pool it receives into.
   static constexpr std::size_t kPeerChunkBytes = std::size_t{4} << 20;
+  static constexpr auto kShipAfterIdle = std::chrono::microseconds(50);
   static_assert(kPeerChunkBytes % kChunkBytes == 0);
-
-  // Open MPI's shared-memory eager limit is 4 KiB including its own header:
-  // frames of kEagerFrameBytes go eagerly. Copies up to kEagerCopyBytes are
-  // cut that fine (at most 17 frames).
-  static constexpr std::size_t kEagerFrameBytes = 4000;
-  static constexpr std::size_t kEagerCopyBytes = std::size_t{64} << 10;
-
-  void send_in_eager_frames(const protocol::Header& header, const void* payload) {
-    std::byte head[protocol::kHeaderSize];
-    protocol::encode_header(header, head);
-    std::vector<MPI_Request> requests(1);
-    MPI_Isend(head, protocol::kHeaderSize, MPI_BYTE, 0, kFrameTag, coupler_, &requests[0]);
-    const auto* bytes = static_cast<const std::byte*>(payload);
-    for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kEagerFrameBytes) {
-      const int n = static_cast<int>(std::min<std::uint64_t>(kEagerFrameBytes, header.payload_bytes - offset));
-      requests.emplace_back();
-      MPI_Isend(const_cast<std::byte*>(bytes + offset), n, MPI_BYTE, 0, kFrameTag, coupler_, &requests.back());
-    }
-    wait_all(requests);
-  }
 
   // Polling with a backoff rather than MPI_Waitall: Open MPI's blocking wait
   // spins a core. Each completed request counts as progress, so that a large
@@ -469,6 +466,7 @@ class MpiClient final : public ClientTransport {
   MPI_Comm coupler_ = MPI_COMM_NULL;
   std::size_t participants_ = 0;  // the coupler's source index in assembler_
   MessageAssembler assembler_;
+  std::unique_ptr<MpiTraceCopies> copies_;
   bool peers_connected_ = false;
 };
 

@@ -46,14 +46,22 @@ Frame frame_of(zmq::message_t&& message) {
 // libzmq allocates every frame it receives. With glibc's default settings
 // blocks of 1 MiB go back to the kernel when freed and are page-faulted in again
 // for the next frame (256 faults per MiB, 22 % of the CPU time of a traced run,
-// docs/benchmarks.md). The coupler receives every trace copy that way, so its
-// process keeps that memory for reuse instead: blocks below 64 MiB come from the
-// heap and up to 512 MiB of free heap stay mapped. Set before the ZeroMQ context
-// starts its I/O thread (whose arena follows the same settings).
+// docs/benchmarks.md). So both ends keep that memory for reuse instead. Set
+// before the ZeroMQ context starts its I/O thread (whose arena follows the same
+// settings).
+//  * The coupler receives every trace copy: blocks below 64 MiB come from the
+//    heap and up to 512 MiB of free heap stay mapped (the trace queue holds up
+//    to 512 MiB).
+//  * A participant (the user's solver process, so less): blocks below 2 MiB
+//    (every frame: chunks of 1 MiB, headers with payloads up to 256 KiB) from
+//    the heap, up to 64 MiB of free heap kept. Without it the arenas of a
+//    participant that sends 80 kB messages to a peer and the coupler's copy
+//    were trimmed and faulted in again every window: a traced 1e4-double
+//    exchange took 800 us instead of 300 us after a run of smaller windows.
 struct KeepFrameMemory {
-  KeepFrameMemory() {
-    ::mallopt(M_MMAP_THRESHOLD, 64 << 20);
-    ::mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  KeepFrameMemory(int mmap_threshold, int trim_threshold) {
+    ::mallopt(M_MMAP_THRESHOLD, mmap_threshold);
+    ::mallopt(M_TRIM_THRESHOLD, trim_threshold);
   }
 };
 
@@ -126,7 +134,7 @@ class ZmqHub final : public HubTransport {
   void flush(Milliseconds) override {}  // ZeroMQ's linger drains the queue at close
 
  private:
-  KeepFrameMemory keep_frame_memory_;  // first: before the context
+  KeepFrameMemory keep_frame_memory_{64 << 20, 512 << 20};  // first: before the context
   zmq::context_t context_;
   zmq::socket_t socket_;
   std::map<std::string, int> index_;
@@ -179,6 +187,7 @@ class ZmqClient final : public ClientTransport {
  public:
   explicit ZmqClient(const ClientOptions& options)
       : name_(options.participant),
+        keep_frame_memory_(2 << 20, 64 << 20),
         context_(1),
         coupler_(context_, zmq::socket_type::dealer),
         inbox_(context_, zmq::socket_type::router),
@@ -372,6 +381,7 @@ class ZmqClient final : public ClientTransport {
   }
 
   std::string name_;
+  KeepFrameMemory keep_frame_memory_;  // before the context
   zmq::context_t context_;
   zmq::socket_t coupler_;
   zmq::socket_t inbox_;

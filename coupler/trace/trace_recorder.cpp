@@ -44,6 +44,7 @@ void TraceRecorder::push(Item item, std::size_t bytes) {
   std::unique_lock<std::mutex> lock(mutex_);
   // One message larger than the bound still goes in once the queue is empty.
   changed_.wait(lock, [&] { return queued_bytes_ == 0 || queued_bytes_ + bytes <= max_queued_bytes_; });
+  if (item.flush) ++queued_flushes_;
   queue_.push_back(std::move(item));
   queued_bytes_ += bytes;
   lock.unlock();
@@ -116,6 +117,7 @@ void TraceRecorder::work() {
     }
     Item item = std::move(queue_.front());
     queue_.pop_front();
+    if (item.flush && --queued_flushes_ > 0) continue;  // a later flush is queued: it covers this one
     run(item);
   }
 }

@@ -293,7 +293,20 @@ TEST(CoupledRunFaults, KilledParticipantInAnMpiJobIsNamedAndTheTraceStaysReadabl
   EXPECT_LT(r.seconds, o.timeout + 10);
   // mpirun stops the whole job when one process dies; pfc names the participant behind the rank.
   EXPECT_NE(r.output.find("participant 'dem' was killed by signal 9"), std::string::npos) << r.output;
-  const auto data = data_in_trace(dir / "trace.h5");
-  EXPECT_EQ(data.messages, 30u * 5) << "the 30 completed windows";
-  EXPECT_EQ(data.last_window, 29u);
+  // The trace is readable, and every window that all three acknowledged holds
+  // its 5 data messages (protocols/README.md: copies reach the coupler before
+  // the ack that completes their window; copies of later windows may still
+  // have been in a participant's batch when mpirun stopped the job).
+  pfc::trace::TraceReader trace((dir / "trace.h5").string());
+  std::map<std::uint64_t, int> acks, data;
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    const auto h = trace.header(i);
+    if (h.kind == MessageKind::ack) ++acks[h.sync_point];
+    if (h.kind == MessageKind::data) ++data[h.sync_point];
+  }
+  std::uint64_t acknowledged = 0;  // windows 0 .. acknowledged-1 acknowledged by all three
+  while (acks[acknowledged] == 3) ++acknowledged;
+  EXPECT_GE(acknowledged, 10u) << "the dummies run 30 windows before dem dies";
+  EXPECT_LE(acknowledged, 30u);
+  for (std::uint64_t w = 0; w < acknowledged; ++w) EXPECT_EQ(data[w], 5) << "window " << w;
 }

@@ -12,6 +12,7 @@
 #include "pfc/transport/buffer_pool.hpp"
 #include "pfc/transport/hash_worker.hpp"
 #include "pfc/transport/message_assembler.hpp"
+#include "../../core/transport/mpi_trace_copies.hpp"  // internal to the MPI transport
 
 namespace {
 
@@ -244,3 +245,47 @@ TEST(BufferPool, ReusesReturnedBlocksAndKeepsABoundedNumber) {
 }
 
 }  // namespace
+
+// The MPI transport's batch of trace copies (core/transport/mpi_trace_copies.hpp):
+// records of u32 length, u32 0, frame, padding to 8 bytes.
+namespace {
+void put_record(std::vector<std::byte>& batch, const std::vector<std::byte>& frame, std::uint32_t reserved = 0) {
+  const auto length = static_cast<std::uint32_t>(frame.size());
+  const std::size_t at = batch.size();
+  batch.resize(at + 8 + (frame.size() + 7) / 8 * 8);
+  std::memcpy(batch.data() + at, &length, 4);
+  std::memcpy(batch.data() + at + 4, &reserved, 4);
+  std::memcpy(batch.data() + at + 8, frame.data(), frame.size());
+}
+pfc::transport::Frame frame_of(const std::vector<std::byte>& bytes) {
+  return pfc::transport::Frame::copy_of(bytes.data(), bytes.size());
+}
+}  // namespace
+
+TEST(MpiTraceBatch, SplitsIntoItsFramesAndRefusesMalformedRecords) {
+  const std::vector<double> x{1, 2, 3}, y(101, 0.5);
+  const auto fx = header_frame(data_header(0, x), x.data()), fy = header_frame(data_header(0, y), y.data());
+  std::vector<std::byte> batch;
+  put_record(batch, fx);
+  put_record(batch, fy);
+  const auto frames = pfc::transport::split_trace_batch(frame_of(batch));
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].size(), fx.size());
+  EXPECT_EQ(frames[1].size(), fy.size());
+  EXPECT_EQ(std::memcmp(frames[1].data(), fy.data(), fy.size()), 0);
+
+  auto truncated = batch;
+  truncated.resize(batch.size() - 8);
+  EXPECT_THROW(pfc::transport::split_trace_batch(frame_of(truncated)), DecodeError);
+  std::vector<std::byte> bad_reserved;
+  put_record(bad_reserved, fx, 7);
+  EXPECT_THROW(pfc::transport::split_trace_batch(frame_of(bad_reserved)), DecodeError);
+  auto tail = batch;
+  tail.resize(batch.size() + 4);  // less than a record head after the last record
+  try {
+    pfc::transport::split_trace_batch(frame_of(tail));
+    FAIL() << "a batch with trailing bytes was accepted";
+  } catch (const DecodeError& e) {
+    EXPECT_NE(std::string(e.what()).find("ends inside a record head"), std::string::npos) << e.what();
+  }
+}

@@ -5,7 +5,11 @@
 // bounded in bytes: when the trace cannot keep up, record() waits, so a slow
 // disk slows the run instead of filling the memory. flush() is queued like a
 // message: the file is flushed once everything recorded before it is written
-// (the coupler queues one per window). The thread also flushes on its own when
+// (the coupler queues one per window). A flush with a later one already queued
+// behind it is skipped: the thread is behind, the later flush comes soon and
+// covers the same messages, and flushing every window of a backlog (~20 us of
+// HDF5 metadata each) would keep it behind at high window rates (tens of
+// thousands of small windows per second). The thread also flushes on its own when
 // it has been idle with unflushed messages for kIdleFlush: the participants
 // run ahead of the coupler's windows, and whatever the coupler has received
 // should be on disk if it is killed (mpirun stops the whole job when one
@@ -58,6 +62,7 @@ class TraceRecorder {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Item> queue_;
+  std::size_t queued_flushes_ = 0;  // flush items in queue_
   std::size_t queued_bytes_ = 0;
   bool busy_ = false;  // the thread holds an item it took from the queue
   bool stop_ = false;
