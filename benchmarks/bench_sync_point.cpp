@@ -154,6 +154,15 @@ Results segment_stats(const Plan& plan, const std::vector<Clock::time_point>& st
 // The program the other processes run. The driver copies itself into its work
 // folder first, so a rebuild during the run (other people build on this machine)
 // cannot swap or delete the binary under it.
+// Where traces go (the traced runs and the trace-writer probe): the work folder
+// in /tmp by default, i.e. the disk; --trace-dir /dev/shm measures pfc's own
+// cost without the disk's (a traced 1e7 run writes GBs, more than the page
+// cache keeps dirty, and writing then runs at the disk's speed).
+std::string& trace_dir_storage() {
+  static std::string dir;
+  return dir;
+}
+
 std::string& self_path_storage() {
   static std::string path;
   return path;
@@ -608,7 +617,7 @@ std::string write_case(const RunSpec& spec, const Plan& plan, bool trace, const 
   if (spec.protocol == "tcp") out << "  tcp_host: 127.0.0.1\n  tcp_port: 0\n";
   out << "  timeout: 120\n  connect_timeout: 60\n"
       << "scheme:\n  type: serial_staggered\n  order: [a, b]\n"
-      << "trace:\n  enabled: " << (trace ? "true" : "false") << "\n  file: \"" << dir << "/trace-" << tag << ".h5\"\n"
+      << "trace:\n  enabled: " << (trace ? "true" : "false") << "\n  file: \"" << trace_dir_storage() << "/trace-" << tag << ".h5\"\n"
       << "participants:\n";
   for (const char* name : {"a", "b"}) {
     const bool a = name[0] == 'a';
@@ -713,6 +722,7 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
   if (!rows.empty() && rows.front().pfc_rounds.size() > 1)
     std::printf("Each figure is the best of %zu rounds (lowest median of the round's round trips).\n",
                 rows.front().pfc_rounds.size());
+  std::printf("Traces written to %s.\n", trace_dir_storage().c_str());
   std::printf("Machine: %s. Round trips are medians; bandwidth = 2 x array bytes / round trip\n", machine_text().c_str());
   std::printf("(bytes delivered per second, both directions); memcpy = array bytes / time of one copy.\n\n");
   std::printf("| transport | doubles | raw RT [us] | pfc RT [us] | pfc/raw | raw BW [GB/s] | pfc BW [GB/s] | pfc/raw BW "
@@ -784,6 +794,7 @@ struct DriverOptions {
   std::vector<std::uint64_t> sizes;  // override of the plan
   std::vector<int> windows;
   int rounds = 0;  // 0: 3, or 1 with --quick
+  std::string trace_dir;  // "" = the work folder in /tmp
 };
 
 int driver_main(const DriverOptions& o) {
@@ -818,19 +829,27 @@ int driver_main(const DriverOptions& o) {
     fs::permissions(copy, fs::perms::owner_all);
     self_path_storage() = copy;
   }
+  if (o.trace_dir.empty()) {
+    trace_dir_storage() = dir;
+  } else {
+    std::string t = o.trace_dir + "/pfc-bench-traces-XXXXXX";
+    if (!::mkdtemp(t.data())) throw pfc::UserError(fmt::format("--trace-dir: cannot create a folder in {}", o.trace_dir));
+    trace_dir_storage() = t;
+  }
   struct Cleanup {
-    std::string dir;
+    std::string dir, traces;
     bool keep;
     bool ok = false;
     ~Cleanup() {
+      std::error_code ec;
+      if (traces != dir) fs::remove_all(traces, ec);
       if (keep || !ok) {
         std::fprintf(stderr, "bench_sync_point: case files and logs are in %s\n", dir.c_str());
         return;
       }
-      std::error_code ec;
       fs::remove_all(dir, ec);
     }
-  } cleanup{dir, o.keep};
+  } cleanup{dir, trace_dir_storage(), o.keep};
   const Results copy = memcpy_figures(plan, quick ? 5 : 15);
   // Rounds spread each measurement over the run, so a burst of load from other
   // programs spoils one round of it, not the figure: the table takes the round
@@ -870,7 +889,7 @@ int driver_main(const DriverOptions& o) {
   std::map<std::uint64_t, TraceFigures> trace_alone;
   if (o.trace_probe) {
     std::fprintf(stderr, "[%6.1f s] trace writer alone\n", elapsed());
-    trace_alone = trace_writer_figures(plan, dir);
+    trace_alone = trace_writer_figures(plan, trace_dir_storage());
   }
   std::fprintf(stderr, "[%6.1f s] done\n", elapsed());
   print_report(rows, trace_alone, quick, o.tuned, elapsed());
@@ -890,6 +909,8 @@ int main(int argc, char** argv) {
   app.add_option("--windows", o.windows, "round trips per size (with --sizes), the first 2 not measured")->delimiter(',');
   app.add_option("--rounds", o.rounds, "repeat every measurement this often, report the best round (default 3, --quick 1)");
   app.add_flag("--keep", o.keep, "keep the work folder in /tmp (case files, logs)");
+  app.add_option("--trace-dir", o.trace_dir, "write the traces in this folder (e.g. /dev/shm: without the disk's cost)")
+      ->check(CLI::ExistingDirectory);
   app.add_flag("!--no-trace-probe", o.trace_probe, "skip the trace-writer-alone figures");
   bool& tune_malloc = o.tuned;
   app.add_flag("--tune-malloc", tune_malloc,

@@ -17,6 +17,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <exception>
 #include <string>
 #include <vector>
@@ -60,6 +61,8 @@ struct TraceWriter::Impl {
   std::vector<std::byte> staged;  // payload bytes not in the file yet (they follow `written_bytes`)
   std::uint64_t written_rows = 0;   // rows of /messages in the file
   std::uint64_t written_bytes = 0;  // bytes of /payload in the file
+  hsize_t payload_extent = 0, messages_extent = 0;  // the datasets' extents
+  hsize_t payload_reserve = 0;  // the end of the message being recorded in /payload
 
   bool in_message = false;
   protocol::Header current;            // the message being recorded
@@ -112,12 +115,20 @@ struct TraceWriter::Impl {
     return dataset;
   }
 
-  // Appends `count` elements of `mem_type` to the end (`at`) of a 1-D dataset.
+  // Appends `count` elements of `mem_type` to the end (`at`) of a 1-D dataset
+  // whose extent is `extent`, extending it to at least `reserve` when it must
+  // grow: a large payload comes in 1 MiB pieces, and one extension per message
+  // instead of one per piece spares HDF5 metadata work (the reader only looks
+  // at payload bytes that rows point to, which are always written before them).
   void append(const Handle& dataset, hsize_t at, hsize_t count, hid_t mem_type, const void* data,
-              const char* name) {
+              const char* name, hsize_t& extent, hsize_t reserve) {
     if (count == 0) return;
     const hsize_t end = at + count;
-    if (H5Dset_extent(dataset.get(), &end) < 0) write_failed(std::string("extending ") + name);
+    if (end > extent) {
+      const hsize_t grown = std::max(end, reserve);
+      if (H5Dset_extent(dataset.get(), &grown) < 0) write_failed(std::string("extending ") + name);
+      extent = grown;
+    }
     Handle file_space(H5Dget_space(dataset.get()), H5Sclose);
     Handle mem_space(H5Screate_simple(1, &count, nullptr), H5Sclose);
     if (!file_space.valid() || !mem_space.valid() ||
@@ -127,7 +138,7 @@ struct TraceWriter::Impl {
   }
 
   void write_payload(const void* data, std::size_t bytes) {
-    append(payload, written_bytes, bytes, H5T_NATIVE_UINT8, data, "/payload");
+    append(payload, written_bytes, bytes, H5T_NATIVE_UINT8, data, "/payload", payload_extent, payload_reserve);
     written_bytes += bytes;
   }
   void write_staged() {
@@ -138,8 +149,8 @@ struct TraceWriter::Impl {
   // points at payload bytes that are already there.
   void write_rows() {
     write_staged();
-    append(messages, written_rows, pending_rows.size(), row_type.get(), pending_rows.data(),
-           "/messages");
+    append(messages, written_rows, pending_rows.size(), row_type.get(), pending_rows.data(), "/messages",
+           messages_extent, 0);
     written_rows += pending_rows.size();
     pending_rows.clear();
   }
@@ -190,6 +201,9 @@ TraceWriter::~TraceWriter() {
                  m.recorded_messages);
   try {
     m.write_rows();
+    // An unfinished message may have left /payload reserved beyond its bytes.
+    const hsize_t end = m.written_bytes;
+    if (m.payload_extent > end && H5Dset_extent(m.payload.get(), &end) < 0) m.write_failed("trimming /payload");
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
   }
@@ -207,6 +221,7 @@ void TraceWriter::begin_message(const protocol::Header& header) {
              m.recorded_messages);
   m.current = header;
   m.current_offset = m.written_bytes + m.staged.size();
+  m.payload_reserve = m.current_offset + header.payload_bytes;
   m.current_appended = 0;
   m.in_message = true;
 }
