@@ -764,6 +764,38 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
     std::printf("  %-8s pfc RT <= 2x raw at 1e3: %s; pfc BW >= 80%% of raw at 1e7: %s; tracing <= 2x: %s%s\n",
                 t.c_str(), small.c_str(), large.c_str(), mark(trace_ok).c_str(), traced.c_str());
   }
+  // The same ratios paired within each round (the parts of one round run one
+  // right after the other), and their median: the load of this shared machine
+  // drifts over a run, and a best-of-rounds ratio can pair a quiet round of
+  // one part with a loaded round of the other.
+  if (!rows.empty() && rows.front().pfc_rounds.size() > 1) {
+    std::printf("\nPaired within each round (median of the per-round ratios, then each round's):\n");
+    auto paired = [](const std::vector<double>& num, const std::vector<double>& den, bool inverse) {
+      std::vector<double> q;
+      for (std::size_t i = 0; i < std::min(num.size(), den.size()); ++i)
+        q.push_back(inverse ? den[i] / num[i] : num[i] / den[i]);
+      if (q.empty()) return std::pair<double, std::string>{0.0, "-"};
+      std::string text;
+      for (double x : q) text += fmt::format(" {:.2f}", x);
+      std::vector<double> sorted = q;
+      std::sort(sorted.begin(), sorted.end());
+      const std::size_t m = sorted.size();
+      const double median = m % 2 ? sorted[m / 2] : 0.5 * (sorted[m / 2 - 1] + sorted[m / 2]);
+      return std::pair<double, std::string>{median, text};
+    };
+    for (const Row& r : rows) {
+      const auto rt = paired(r.pfc_rounds, r.raw_rounds, false);
+      const auto bw = paired(r.pfc_rounds, r.raw_rounds, true);
+      const auto tr = paired(r.traced_rounds, r.pfc_rounds, false);
+      std::string marks;
+      if (r.n == 1000 && !r.raw_rounds.empty()) marks += fmt::format(" RT {}", mark(rt.first <= 2.0));
+      if (r.n == 10000000 && !r.raw_rounds.empty()) marks += fmt::format(" BW {}", mark(bw.first >= 0.8));
+      if (!r.traced_rounds.empty()) marks += fmt::format(" tracing {}", mark(tr.first <= 2.0));
+      std::printf("  %-8s %4s  pfc/raw %.2f [%s ]  pfc/raw BW %.2f [%s ]  traced/untraced %.2f [%s ]%s\n",
+                  r.transport.c_str(), doubles_text(r.n).c_str(), rt.first, rt.second.c_str(), bw.first,
+                  bw.second.c_str(), tr.first, tr.second.c_str(), marks.c_str());
+    }
+  }
   std::printf("\nSpread: the median of each round [us] (the table shows the lowest), and min / mean of that round:\n");
   auto rounds_text = [](const std::vector<double>& v) {
     std::string t;

@@ -245,8 +245,10 @@ class MpiClient final : public ClientTransport {
     copies_ = std::make_unique<MpiTraceCopies>(coupler_, kFrameTag);
   }
   ~MpiClient() override {
-    if (!copies_->finish(std::chrono::milliseconds(5000)))
-      spdlog::warn("participant '{}': the coupler did not take its last trace copies within 5 s", name_);
+    // A healthy coupler takes them within milliseconds (it reads everything up
+    // to each bye); after a failure it may be gone, and the wait is bounded.
+    if (!copies_->finish(std::chrono::milliseconds(2000)))
+      spdlog::warn("participant '{}': the coupler did not take its last trace copies within 2 s", name_);
     copies_.reset();
     MPI_Comm_free(&coupler_);
     MPI_Comm_free(&job_.data);
