@@ -299,13 +299,16 @@ class MpiClient final : public ClientTransport {
       }
       header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
       header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
-      std::vector<std::vector<std::byte>> heads(consumers.size());
+      // Frames and requests reuse this object's buffers: no allocation per
+      // small exchange (a 1e3-double sync point is about 8 us of MPI).
+      inline_frames_.resize(std::max(inline_frames_.size(), consumers.size()));
+      inline_requests_.clear();
       for (std::size_t i = 0; i < consumers.size(); ++i) {
         protocol::Header h = header;
         h.receiver = static_cast<std::uint16_t>(consumers[i]);
-        post(h, heads[i], payload, job_.data, job_.leaders.at(consumers[i] + 1), requests);
+        post(h, inline_frames_[i], payload, job_.data, job_.leaders.at(consumers[i] + 1), inline_requests_);
       }
-      wait_all(requests);
+      wait_all(inline_requests_);
       return;
     }
     header.flags |= protocol::kFlagChecksumTrailer;
@@ -376,7 +379,8 @@ class MpiClient final : public ClientTransport {
         idle_since = Clock::now();
         continue;
       }
-      if (probe(coupler_, message, bytes)) {
+      // The coupler sends rarely: looked at on every 8th poll while data is awaited.
+      if ((++polls_ & 7) == 0 && probe(coupler_, message, bytes)) {
         if (take(participants_, message, bytes, sink, header)) return true;
         backoff.progressed();
         idle_since = Clock::now();
@@ -446,7 +450,8 @@ class MpiClient final : public ClientTransport {
   // hold back the rendezvous of the next chunk).
   void wait_all(std::vector<MPI_Request>& requests) {
     Backoff backoff;
-    std::vector<int> done(requests.size());
+    std::vector<int>& done = wait_indices_;
+    done.resize(requests.size());
     int left = static_cast<int>(requests.size());
     for (std::size_t i = 0; i < requests.size(); ++i)
       if (requests[i] == MPI_REQUEST_NULL) --left;
@@ -469,6 +474,10 @@ class MpiClient final : public ClientTransport {
   std::size_t participants_ = 0;  // the coupler's source index in assembler_
   MessageAssembler assembler_;
   std::unique_ptr<MpiTraceCopies> copies_;
+  std::vector<std::vector<std::byte>> inline_frames_;  // send_data's frames with their payload, reused
+  std::vector<MPI_Request> inline_requests_;
+  std::vector<int> wait_indices_;                      // wait_all's MPI_Testsome output, reused
+  unsigned polls_ = 0;
   bool peers_connected_ = false;
 };
 
