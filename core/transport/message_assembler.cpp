@@ -98,8 +98,7 @@ bool MessageAssembler::arrived(std::size_t source, std::size_t bytes, const Payl
       reset(p);
       throw;
     }
-    p.header.payload_checksum = sent;
-    p.header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
+    protocol::take_trailer(p.header, sent);
     p.active = false;
     protocol::verify_payload_checksum(p.header, payload_digest(p));
     header = p.header;

@@ -23,8 +23,7 @@ void MpiTraceCopies::add(const protocol::Header& header_in, const void* payload)
              header_in.payload_bytes, kInlineBytes);
   progress();
   protocol::Header header = header_in;
-  header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
-  header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
+  protocol::checksum_in_header(header, payload);
   const std::size_t frame = protocol::kHeaderSize + header.payload_bytes;
   const std::size_t record = kRecordHead + padded(frame);
   if (batch_ && batch_bytes_ + record > kChunkBytes) ship();

@@ -297,8 +297,7 @@ class MpiClient final : public ClientTransport {
         h.receiver = protocol::kCoupler;
         copies_->add(h, payload);
       }
-      header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
-      header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
+      protocol::checksum_in_header(header, payload);
       // Frames and requests reuse this object's buffers: no allocation per
       // small exchange (a 1e3-double sync point is about 8 us of MPI).
       inline_frames_.resize(std::max(inline_frames_.size(), consumers.size()));
@@ -311,8 +310,7 @@ class MpiClient final : public ClientTransport {
       wait_all(inline_requests_);
       return;
     }
-    header.flags |= protocol::kFlagChecksumTrailer;
-    header.payload_checksum = 0;
+    protocol::checksum_in_trailer(header);
     struct Receiver {
       MPI_Comm comm;
       int rank;

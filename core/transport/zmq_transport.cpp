@@ -255,8 +255,7 @@ class ZmqClient final : public ClientTransport {
                  bool copy_to_coupler) override {
     protocol::Header header = header_in;
     if (header.payload_bytes <= kInlineBytes) {
-      header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);
-      header.payload_checksum = protocol::checksum(payload, header.payload_bytes);
+      protocol::checksum_in_header(header, payload);
       for (int c : consumers) {
         protocol::Header h = header;
         h.receiver = static_cast<std::uint16_t>(c);
@@ -272,8 +271,7 @@ class ZmqClient final : public ClientTransport {
     // Chunks, then the checksum trailer: each chunk is hashed right after its
     // copy into the pooled buffer, while it is in cache (no second pass over
     // the payload before the header can go).
-    header.flags |= protocol::kFlagChecksumTrailer;
-    header.payload_checksum = 0;
+    protocol::checksum_in_trailer(header);
     std::vector<zmq::socket_t*> to;
     for (int c : consumers) {
       protocol::Header h = header;

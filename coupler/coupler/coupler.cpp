@@ -256,11 +256,10 @@ struct Coupler::State {
     Incoming& in = incoming[p];
     if (in.active && in.remaining == 0) {  // a chunked payload is in: its checksum trailer
       try {
-        in.header.payload_checksum = protocol::decode_trailer(in.header, frame.data(), frame.size());
+        protocol::take_trailer(in.header, protocol::decode_trailer(in.header, frame.data(), frame.size()));
       } catch (const protocol::DecodeError& e) {
         fail(fmt::format("participant '{}' sent a malformed message {}: {}", name(p), where(), e.what()));
       }
-      in.header.flags &= static_cast<std::uint16_t>(~protocol::kFlagChecksumTrailer);  // recorded as if in the header
       complete(p);
       return;
     }

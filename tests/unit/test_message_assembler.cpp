@@ -146,14 +146,20 @@ TEST(MessageAssembler, RefusesWhatDoesNotFit) {
 // A chunked payload whose checksum follows in a trailer, as the transports send
 // data: small (hashed in place) and large (on the HashWorker, from
 // kBackgroundHashBytes), with the header handed out carrying the checksum.
+// A data header from sender 0 that announces a trailer; `sum` gets the checksum the trailer must carry.
+Header trailer_header(const std::vector<double>& x, std::uint64_t& sum) {
+  Header h = data_header(0, x);
+  sum = h.payload_checksum;
+  pfc::protocol::checksum_in_trailer(h);
+  return h;
+}
+
 void expect_trailer_message_arrives(std::size_t doubles, std::size_t chunk_bytes) {
   MessageAssembler a({0});
   std::vector<double> x(doubles);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.25 * i - 3;
-  Header h = data_header(0, x);
-  const std::uint64_t sum = h.payload_checksum;
-  h.payload_checksum = 0;
-  h.flags = pfc::protocol::kFlagChecksumTrailer;
+  std::uint64_t sum = 0;
+  const Header h = trailer_header(x, sum);
   std::vector<double> out(doubles);
   auto sink = [&](const Header&) { return reinterpret_cast<std::byte*>(out.data()); };
   Header got;
@@ -180,10 +186,8 @@ TEST(MessageAssembler, ChecksumTrailerCompletesALargeMessageHashedOnTheWorker) {
 TEST(MessageAssembler, RefusesABadOrMissingTrailer) {
   for (const std::size_t doubles : {std::size_t{64}, std::size_t{1} << 20}) {  // in place, on the worker
     std::vector<double> x(doubles, 1.0);
-    Header h = data_header(0, x);
-    const std::uint64_t sum = h.payload_checksum;
-    h.payload_checksum = 0;
-    h.flags = pfc::protocol::kFlagChecksumTrailer;
+    std::uint64_t sum = 0;
+    const Header h = trailer_header(x, sum);
     std::vector<double> out(doubles);
     auto sink = [&](const Header&) { return reinterpret_cast<std::byte*>(out.data()); };
     const auto f = header_frame(h);

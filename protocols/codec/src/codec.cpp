@@ -141,6 +141,21 @@ void verify_payload_checksum(const Header& h, std::uint64_t computed) {
                                   h.payload_bytes, to_string(h.kind), h.field, h.sync_point, h.payload_checksum, computed));
 }
 
+void checksum_in_header(Header& h, const void* payload) {
+  h.flags &= static_cast<std::uint16_t>(~kFlagChecksumTrailer);
+  h.payload_checksum = checksum(payload, h.payload_bytes);
+}
+
+void checksum_in_trailer(Header& h) {
+  h.flags |= kFlagChecksumTrailer;
+  h.payload_checksum = 0;
+}
+
+void take_trailer(Header& h, std::uint64_t payload_checksum) {
+  h.flags &= static_cast<std::uint16_t>(~kFlagChecksumTrailer);
+  h.payload_checksum = payload_checksum;
+}
+
 void encode_trailer(std::uint64_t payload_checksum, std::byte* out) {
   put(out, 0, kTrailerMagic);
   put(out, 4, std::uint32_t{0});

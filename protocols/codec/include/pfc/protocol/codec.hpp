@@ -57,6 +57,15 @@ void describe_shape(Header& header, ElementType type, const std::vector<std::uin
 void describe_payload(Header& header, ElementType type, const std::vector<std::uint64_t>& shape,
                       const void* data);
 
+// Where a sender puts the payload checksum: in the header (a payload in the
+// header's frame; clears the trailer flag), or in a trailer after the chunks
+// (sets the flag, header checksum 0). A receiver that has checked a trailer
+// moves its checksum into the header and clears the flag (take_trailer), so the
+// message reads as if the checksum had come in the header.
+void checksum_in_header(Header& header, const void* payload);
+void checksum_in_trailer(Header& header);
+void take_trailer(Header& header, std::uint64_t payload_checksum);
+
 // The checksum trailer (kFlagChecksumTrailer): 16 bytes after a chunked payload.
 // decode_trailer throws DecodeError naming the message when `size` bytes are
 // not a trailer.
