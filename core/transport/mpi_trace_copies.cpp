@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cstring>
 
 #include "pfc/core/assert.hpp"
@@ -28,7 +27,7 @@ void MpiTraceCopies::add(const protocol::Header& header_in, const void* payload)
   const std::size_t record = kRecordHead + padded(frame);
   if (batch_ && batch_bytes_ + record > kChunkBytes) ship();
   if (!batch_) {
-    wait_below(kMaxPendingBytes - kChunkBytes);
+    wait_below(kMaxPendingBytes - kChunkBytes, std::chrono::steady_clock::time_point::max());
     batch_ = chunk_pool().take();
     batch_bytes_ = 0;
   }
@@ -45,33 +44,23 @@ void MpiTraceCopies::add(const protocol::Header& header_in, const void* payload)
 
 void MpiTraceCopies::ship() {
   if (!batch_) return;
-  const std::byte* data = batch_.get();
-  post(std::shared_ptr<const void>(batch_, data), data, batch_bytes_, kBatchTag);
+  MPI_Request request;
+  MPI_Isend(batch_.get(), static_cast<int>(batch_bytes_), MPI_BYTE, 0, kBatchTag, coupler_, &request);
+  pending_.add(request, std::shared_ptr<const void>(std::move(batch_)), batch_bytes_);
   batch_.reset();
   batch_bytes_ = 0;
 }
 
-void MpiTraceCopies::post(std::shared_ptr<const void> owner, const std::byte* data, std::size_t bytes, int tag) {
-  MPI_Request request;
-  MPI_Isend(const_cast<std::byte*>(data), static_cast<int>(bytes), MPI_BYTE, 0, tag, coupler_, &request);
-  pending_.add(request, std::move(owner), bytes);
-}
-
-void MpiTraceCopies::wait_below(std::size_t bytes) {
-  Backoff backoff;
-  for (;;) {
+bool MpiTraceCopies::wait_below(std::size_t bytes, std::chrono::steady_clock::time_point deadline) {
+  return wait_until(deadline, [&] {
     pending_.progress();
-    if (pending_.bytes() <= bytes) return;
-    backoff.idle();
-  }
+    return pending_.bytes() <= bytes;
+  });
 }
 
 bool MpiTraceCopies::finish(std::chrono::milliseconds timeout) {
   ship();
-  return wait_until(std::chrono::steady_clock::now() + timeout, [&] {
-    pending_.progress();
-    return pending_.empty();
-  });
+  return wait_below(0, std::chrono::steady_clock::now() + timeout);
 }
 
 std::vector<Frame> split_trace_batch(const Frame& batch) {

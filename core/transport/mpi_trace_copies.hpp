@@ -43,8 +43,8 @@ class MpiTraceCopies {
  public:
   static constexpr std::size_t kMaxPendingBytes = std::size_t{16} << 20;
 
-  // `coupler`: the intercommunicator to the coupler (rank 0); frames go with `frame_tag`.
-  MpiTraceCopies(MPI_Comm coupler, int frame_tag) : coupler_(coupler), frame_tag_(frame_tag) {}
+  // `coupler`: the intercommunicator to the coupler (rank 0).
+  explicit MpiTraceCopies(MPI_Comm coupler) : coupler_(coupler) {}
 
   // A copy of a data message of at most kInlineBytes; the header's receiver is the coupler.
   void add(const protocol::Header& header, const void* payload);
@@ -56,11 +56,10 @@ class MpiTraceCopies {
   bool finish(std::chrono::milliseconds timeout);
 
  private:
-  void post(std::shared_ptr<const void> owner, const std::byte* data, std::size_t bytes, int tag);
-  void wait_below(std::size_t bytes);
+  // Completes sends until at most `bytes` are pending; false at `deadline`.
+  bool wait_below(std::size_t bytes, std::chrono::steady_clock::time_point deadline);
 
   MPI_Comm coupler_;
-  int frame_tag_;
   std::shared_ptr<std::byte> batch_;  // a pooled kChunkBytes buffer, or null
   std::size_t batch_bytes_ = 0;
   MpiPendingSends pending_;

@@ -13,7 +13,6 @@
 #include <cstring>
 #include <array>
 #include <deque>
-#include <list>
 #include <tuple>
 #include <vector>
 
@@ -242,7 +241,7 @@ class MpiClient final : public ClientTransport {
     for (std::size_t i = 0; i < participants_; ++i) senders.push_back(static_cast<std::uint16_t>(i));
     senders.push_back(protocol::kCoupler);
     assembler_ = MessageAssembler(senders);
-    copies_ = std::make_unique<MpiTraceCopies>(coupler_, kFrameTag);
+    copies_ = std::make_unique<MpiTraceCopies>(coupler_);
   }
   ~MpiClient() override {
     // A healthy coupler takes them within milliseconds (it reads everything up
@@ -290,7 +289,6 @@ class MpiClient final : public ClientTransport {
   void send_data(const protocol::Header& header_in, const void* payload, const std::vector<int>& consumers,
                  bool copy_to_coupler) override {
     protocol::Header header = header_in;
-    std::vector<MPI_Request> requests;
     if (header.payload_bytes <= kInlineBytes) {
       if (copy_to_coupler) {
         protocol::Header h = header;
@@ -311,6 +309,7 @@ class MpiClient final : public ClientTransport {
       return;
     }
     protocol::checksum_in_trailer(header);
+    std::vector<MPI_Request> requests;
     struct Receiver {
       MPI_Comm comm;
       int rank;
