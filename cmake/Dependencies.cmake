@@ -36,6 +36,19 @@ pfc_require(XXHASH_LIBRARY "xxHash (Debian: libxxhash-dev)")
 add_library(pfc_xxhash INTERFACE)
 target_include_directories(pfc_xxhash INTERFACE ${XXHASH_INCLUDE_DIR})
 target_link_libraries(pfc_xxhash INTERFACE ${XXHASH_LIBRARY})
+# Debian builds libxxhash with its x86 dispatcher: XXH3 picks AVX2 or AVX-512
+# at run time. On data in cache that hashes 4x faster than the default SSE2
+# entry points (66 against 17 GB/s for 1 MiB here), and every data payload is
+# hashed at both ends, so the codec uses it where the library has it.
+include(CheckSymbolExists)
+set(CMAKE_REQUIRED_INCLUDES ${XXHASH_INCLUDE_DIR})
+set(CMAKE_REQUIRED_LIBRARIES ${XXHASH_LIBRARY})
+check_symbol_exists(XXH3_64bits_update_dispatch "xxh_x86dispatch.h" PFC_HAVE_XXH_DISPATCH)
+unset(CMAKE_REQUIRED_INCLUDES)
+unset(CMAKE_REQUIRED_LIBRARIES)
+if(PFC_HAVE_XXH_DISPATCH)
+  target_compile_definitions(pfc_xxhash INTERFACE PFC_HAVE_XXH_DISPATCH=1)
+endif()
 if(PFC_BUILD_TESTS)
   find_package(GTest)
   pfc_require(GTest_FOUND "GoogleTest (Debian: libgtest-dev libgmock-dev)")

@@ -354,7 +354,10 @@ class MpiClient final : public ClientTransport {
       requests.emplace_back();
       MPI_Isend(trailer.data(), protocol::kTrailerSize, MPI_BYTE, r.rank, kFrameTag, r.comm, &requests.back());
     }
-    wait_all(requests);
+    // A receiver hashes a payload this large on its HashWorker: sleeping here
+    // leaves this core to that thread (measured: RT at 1e7 doubles 33 ms
+    // against 34-38 ms spinning, in alternate runs).
+    wait_all(requests, total >= kBackgroundHashBytes ? kCopiedByReceiverWait : WaitPolicy{});
   }
 
   bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {
@@ -445,8 +448,8 @@ class MpiClient final : public ClientTransport {
   // spins a core. Each completed request counts as progress, so that a large
   // message's chunks keep going at spinning speed (the backoff's sleeps would
   // hold back the rendezvous of the next chunk).
-  void wait_all(std::vector<MPI_Request>& requests) {
-    Backoff backoff;
+  void wait_all(std::vector<MPI_Request>& requests, WaitPolicy policy = {}) {
+    Backoff backoff(policy);
     std::vector<int>& done = wait_indices_;
     done.resize(requests.size());
     int left = static_cast<int>(requests.size());

@@ -1,6 +1,8 @@
 // Wire protocol v2 (protocols/README.md): round trip and every malformed message.
 #include <gtest/gtest.h>
 
+#include <xxhash.h>  // the library's portable entry points: the reference for the codec's checksum
+
 #include <cstring>
 #include <numeric>
 
@@ -217,6 +219,33 @@ TEST(Codec, StreamedChecksumEqualsOneShot) {
   hasher.update(bytes, 1000);
   hasher.update(bytes + 1000, values.size() * 8 - 1000);
   EXPECT_EQ(hasher.digest(), checksum(values.data(), values.size() * 8));
+}
+
+// The codec hashes with xxHash's run-time dispatched AVX2/AVX-512 code where the
+// library has it (cmake/Dependencies.cmake). The wire needs plain XXH3-64 with
+// seed 0, whatever unit computes it: every length class of XXH3 (1-3, 4-8,
+// 9-16, 17-128, 129-240 bytes, then stripes, 1 KiB blocks and beyond) and
+// every way the codec feeds it (one shot, 1 MiB slices, odd pieces) must agree
+// with the library's portable functions.
+TEST(Codec, ChecksumIsPlainXxh3ForEveryLengthAndSlicing) {
+  std::vector<std::uint8_t> bytes((std::size_t{4} << 20) + 4099);
+  std::uint64_t state = 2654435761u;
+  for (auto& b : bytes) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    b = static_cast<std::uint8_t>(state >> 56);
+  }
+  for (std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{8}, std::size_t{16}, std::size_t{17},
+                        std::size_t{128}, std::size_t{129}, std::size_t{240}, std::size_t{241}, std::size_t{1024},
+                        std::size_t{1025}, std::size_t{65536 + 5}, bytes.size()}) {
+    const std::uint64_t reference = XXH3_64bits(bytes.data(), n);
+    EXPECT_EQ(checksum(bytes.data(), n), reference) << n << " bytes in one go";
+    for (std::size_t slice : {std::size_t{1} << 20, std::size_t{4093}}) {
+      PayloadHasher hasher;
+      for (std::size_t at = 0; at < n; at += slice)
+        hasher.update(reinterpret_cast<const std::byte*>(bytes.data()) + at, std::min(slice, n - at));
+      EXPECT_EQ(hasher.digest(), reference) << n << " bytes in slices of " << slice;
+    }
+  }
 }
 
 TEST(Handshake, HelloAndWelcomeRoundTrip) {

@@ -3,7 +3,11 @@
 #include "pfc/protocol/codec.hpp"
 
 #include <fmt/format.h>
+#ifdef PFC_HAVE_XXH_DISPATCH
+#include <xxh_x86dispatch.h>  // XXH3_64bits* become their AVX2/AVX-512 run-time dispatched forms
+#else
 #include <xxhash.h>
+#endif
 
 #include <cstring>
 #include <limits>

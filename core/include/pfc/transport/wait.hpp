@@ -15,13 +15,20 @@ namespace pfc::transport {
 struct WaitPolicy {
   std::chrono::microseconds spin{50};     // busy polling after the last progress
   std::chrono::microseconds yield{5000};  // then sched_yield until this long after it
-  std::chrono::microseconds first_pause{5};  // then sleeps, doubling from this up to 1 ms
+  std::chrono::microseconds first_pause{5};  // then sleeps, doubling from this up to max_pause
+  std::chrono::microseconds max_pause{1000};
 };
 // The coupler is off the data path: it looks for messages every 0.5-1 ms, so
 // that it does not take CPU time from the participants exchanging data (on two
 // cores every wake-up of a third process delays one of them).
 inline constexpr WaitPolicy kLazyWait{std::chrono::microseconds(0), std::chrono::microseconds(0),
                                       std::chrono::microseconds(500)};
+// A sender whose large payload the receiver is copying (MPI shared memory: the
+// receiver does the copy) has nothing to do but notice the chunks complete.
+// It sleeps in short pauses so that its core is free for the receiver's hash
+// worker: spinning there put the hash in series with the copy.
+inline constexpr WaitPolicy kCopiedByReceiverWait{std::chrono::microseconds(0), std::chrono::microseconds(0),
+                                                  std::chrono::microseconds(50), std::chrono::microseconds(200)};
 
 class Backoff {
  public:
@@ -39,7 +46,7 @@ class Backoff {
       return;
     }
     std::this_thread::sleep_for(pause_);
-    pause_ = std::min(pause_ * 2, std::chrono::microseconds(1000));
+    pause_ = std::min(pause_ * 2, policy_.max_pause);
   }
 
  private:
