@@ -9,10 +9,14 @@
 #include <mpi.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <array>
 #include <deque>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -44,12 +48,28 @@ struct MpiSession {
       owns = true;
     }
   }
+  // Open MPI's MPI_Finalize waits for every process of the job. One that never
+  // gets there (stuck in its solver, or waiting for a coupler that failed)
+  // would hold the job forever: after finalize_limit this process leaves
+  // without it, and mpirun then stops the whole job.
   ~MpiSession() {
     int finalised = 0;
     MPI_Finalized(&finalised);
-    if (owns && !finalised) MPI_Finalize();
+    if (!owns || finalised) return;
+    if (finalize_limit.count() > 0) {
+      std::thread([limit = finalize_limit] {
+        std::this_thread::sleep_for(limit);
+        std::fprintf(stderr,
+                     "pfc: MPI_Finalize still waits for other programs of the MPMD job after %lld s; leaving without "
+                     "it, so that mpirun stops the job\n",
+                     static_cast<long long>(std::chrono::duration_cast<std::chrono::seconds>(limit).count()));
+        std::_Exit(1);
+      }).detach();
+    }
+    MPI_Finalize();
   }
   bool owns = false;
+  std::chrono::milliseconds finalize_limit{0};  // 0: wait as long as MPI_Finalize takes
 };
 MpiSession& mpi_session() {
   static MpiSession session;
@@ -123,7 +143,9 @@ Frame receive_frame(MPI_Message& message, int bytes) {
 class MpiHub final : public HubTransport {
  public:
   explicit MpiHub(const HubOptions& options) {
-    mpi_session();
+    // The coupler bounds the job's end like every other wait: by transport.timeout.
+    mpi_session().finalize_limit =
+        std::chrono::milliseconds(static_cast<long long>(std::max(options.config.timeout, 1.0) * 1000));
     job_ = job_layout();
     const int n = static_cast<int>(options.participants.size());
     if (job_.my_app != 0) throw UserError("transport mpi: the coupler must be the first application of the MPMD job");
@@ -334,7 +356,25 @@ class MpiClient final : public ClientTransport {
     protocol::PayloadHasher hasher;
     const auto* bytes = static_cast<const std::byte*>(payload);
     const std::uint64_t total = header.payload_bytes;
+    std::vector<std::pair<std::uint64_t, std::size_t>> posted;  // (end offset, request) of each chunk, in order
+    std::size_t oldest = 0;                                      // first of them not known to be done
     for (std::uint64_t offset = 0; offset < total; offset += kChunkBytes) {
+      // Hash at most kHashAhead beyond what the receivers have taken: they
+      // then copy each chunk from cache soon after its hash, rather than from
+      // memory while this process streams further ahead (two streams through
+      // memory at once slowed the copy: RT at 1e7 doubles 30-33 ms against
+      // 34-38 ms unthrottled, in alternate runs).
+      Backoff backoff(kCopiedByReceiverWait);
+      while (oldest < posted.size() && posted[oldest].first + kHashAhead <= offset) {
+        int flag = 0;
+        MPI_Test(&requests[posted[oldest].second], &flag, MPI_STATUS_IGNORE);
+        if (flag) {
+          ++oldest;
+          backoff.progressed();
+        } else {
+          backoff.idle();
+        }
+      }
       const std::uint64_t end = std::min<std::uint64_t>(offset + kChunkBytes, total);
       hasher.update(bytes + offset, end - offset);
       for (const Receiver& r : to) {
@@ -344,6 +384,7 @@ class MpiClient final : public ClientTransport {
         requests.emplace_back();
         MPI_Isend(const_cast<std::byte*>(bytes + begin), static_cast<int>(end - begin), MPI_BYTE, r.rank, kFrameTag,
                   r.comm, &requests.back());
+        posted.emplace_back(end, requests.size() - 1);
       }
       int flag = 0;  // progress: Open MPI moves the rendezvous of earlier chunks only inside MPI calls
       MPI_Testall(static_cast<int>(requests.size()), requests.data(), &flag, MPI_STATUSES_IGNORE);
@@ -441,6 +482,7 @@ class MpiClient final : public ClientTransport {
   // best for 1e7 doubles (docs/benchmarks.md). The coupler's copies keep
   // kChunkBytes, the block size of the pool it receives into.
   static constexpr std::size_t kPeerChunkBytes = std::size_t{4} << 20;
+  static constexpr std::size_t kHashAhead = 2 * kPeerChunkBytes;  // send_data: hashed but not yet taken
   static constexpr auto kShipAfterIdle = std::chrono::microseconds(50);
   static_assert(kPeerChunkBytes % kChunkBytes == 0);
 

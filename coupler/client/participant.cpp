@@ -76,7 +76,7 @@ Participant::Participant(std::string role, std::vector<std::string> offers, std:
     if (::getppid() == 1) throw UserError(fmt::format("participant '{}': the coupler went away during connect", name()));
   }
   if (h.kind == MessageKind::error)
-    throw UserError(fmt::format("participant '{}' refused by the coupler: {}", name(), text_of(control_)));
+    throw UserError(fmt::format("participant '{}': the coupler ended the run at connect: {}", name(), text_of(control_)));
   if (h.kind != MessageKind::welcome)
     throw UserError(fmt::format("participant '{}': expected welcome from the coupler, got {}", name(),
                                 protocol::to_string(h.kind)));

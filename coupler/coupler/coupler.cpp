@@ -189,8 +189,11 @@ struct Coupler::State {
   [[noreturn]] void fail(const std::string& message) {
     if (!shutting_down || current != protocol::kNoSyncPoint) {
       shutting_down = true;
+      // Everyone is told, also a participant that has not said hello yet: in
+      // an MPI job it would otherwise wait for its welcome, and the job's
+      // MPI_Finalize for it.
       for (std::size_t p = 0; p < n; ++p)
-        if (said_hello[p] && !said_bye[p]) {
+        if (!said_bye[p]) {
           try {
             send_control(static_cast<int>(p), MessageKind::error, message);
           } catch (...) {

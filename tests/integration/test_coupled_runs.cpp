@@ -280,6 +280,39 @@ TEST(CoupledRunFaults, HandshakeRefusesParticipantWhoseFieldsDifferFromTheCase) 
       << r.output;
 }
 
+// In an MPI job the run's end is MPI_Finalize, which waits for every program of
+// the job: a participant that hangs, or one still waiting for its welcome when
+// another is refused, must not hold the job after the coupler has failed.
+TEST(CoupledRunFaults, SilentParticipantInAnMpiJobEndsTheJobAfterTheTimeout) {
+  CaseOptions o;
+  o.transport = "mpi";
+  o.timeout = 2;
+  o.windows = 20;
+  o.elements = 100;
+  o.extra_args["body"] = "--hang-at-window, \"10\"";
+  const auto dir = write_case("mpi-hang", o);
+  const auto r = run_pfc(dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LT(r.seconds, 2 * o.timeout + 15) << "silence timeout, then the coupler's bounded MPI_Finalize";
+  EXPECT_NE(r.output.find("participant 'body' sent nothing in 2 s at sync point 10"), std::string::npos) << r.output;
+}
+
+TEST(CoupledRunFaults, HandshakeRefusalInAnMpiJobEndsTheJob) {
+  CaseOptions o;
+  o.transport = "mpi";
+  o.timeout = 3;
+  o.windows = 5;
+  o.elements = 10;
+  o.extra_args["body"] = "--offers, body_kinematics, --offers, body_pressure";
+  const auto dir = write_case("mpi-mismatch", o);
+  const auto r = run_pfc(dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LT(r.seconds, 2 * o.timeout + 15);
+  EXPECT_NE(r.output.find("participant 'body'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("refused at connect: it offers [body_kinematics, body_pressure]"), std::string::npos)
+      << r.output;
+}
+
 TEST(CoupledRunFaults, KilledParticipantInAnMpiJobIsNamedAndTheTraceStaysReadable) {
   CaseOptions o;
   o.transport = "mpi";
