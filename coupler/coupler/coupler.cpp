@@ -210,6 +210,7 @@ struct Coupler::State {
         }
       }
       hub.flush(std::chrono::milliseconds(2000));
+      hub.run_failed();
     }
     throw UserError(message);
   }

@@ -11,8 +11,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <regex>
+#include <sstream>
+#include <thread>
 
 #include "pfc/coupler/child_processes.hpp"
 #include "pfc/coupler/coupler.hpp"
@@ -154,6 +158,26 @@ int run_zmq(const CaseConfig& config, const RunOptions& options) {
   }
 }
 
+// SIGKILL to mpirun's children (the programs of a job on this host) and to
+// mpirun, which cannot then wait for them.
+void kill_process_and_children(pid_t parent) {
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const auto close = line.rfind(')');  // the command may hold spaces and parentheses
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 1));
+    std::string state;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) ::kill(static_cast<pid_t>(std::stol(name)), SIGKILL);
+  }
+  ::kill(parent, SIGKILL);
+}
+
 // An MPI run: one MPMD job; this process only waits for mpirun.
 int run_mpi(const CaseConfig& config, const RunOptions& options) {
   std::vector<std::string> cmd{"mpirun"};
@@ -163,8 +187,19 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
   for (const char* a : {"--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"}) cmd.push_back(a);
   cmd.insert(cmd.end(), config.transport.mpirun_args.begin(), config.transport.mpirun_args.end());
   // Open MPI applies -x to the application context it stands in: repeat it in each.
+  // PFC_MPI_STARTED_DIR: each participant marks there that it reached MPI_Init,
+  // so that the coupler can name one that did not (core/transport/mpi_transport.cpp).
+  const fs::path started = fs::path(run_directory(config)) / "mpi-started";
+  fs::remove_all(started);
+  fs::create_directories(started);
+  // PFC_MPI_COUPLER_FAILED: the coupler creates this file when the run failed;
+  // the job then gets transport.timeout to end before pfc stops it.
+  const fs::path coupler_failed = fs::path(run_directory(config)) / "mpi-coupler-failed";
+  fs::remove(coupler_failed);
   const std::vector<std::string> env{"-x", "PFC_TRANSPORT=mpi", "-x", "PFC_CASE=" + config.path, "-x",
-                                     fmt::format("PFC_TIMEOUT={}", config.transport.timeout)};
+                                     fmt::format("PFC_TIMEOUT={}", config.transport.timeout), "-x",
+                                     "PFC_MPI_STARTED_DIR=" + started.string(), "-x",
+                                     "PFC_MPI_COUPLER_FAILED=" + coupler_failed.string()};
   cmd.insert(cmd.end(), env.begin(), env.end());
   cmd.insert(cmd.end(), {"-np", "1", options.pfc_executable, "serve", config.path});
   if (!options.progress) cmd.push_back("--no-progress");
@@ -193,9 +228,26 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
     std::fprintf(stderr, "pfc: cannot execute mpirun (Debian: openmpi-bin): %s\n", std::strerror(errno));
     ::_exit(127);
   }
+  // Once the coupler has failed, the job gets transport.timeout to end
+  // (mpi_transport.cpp, PFC_MPI_COUPLER_FAILED); then it is stopped.
   int status = 0;
-  ::waitpid(pid, &status, 0);
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::optional<std::chrono::steady_clock::time_point> ended_at;
+  bool stopped = false;
+  while (::waitpid(pid, &status, WNOHANG) == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (!ended_at && fs::exists(coupler_failed)) ended_at = std::chrono::steady_clock::now();
+    if (ended_at && !stopped &&
+        std::chrono::steady_clock::now() - *ended_at > std::chrono::duration<double>(config.transport.timeout)) {
+      kill_process_and_children(pid);
+      stopped = true;
+    }
+  }
+  const int code = stopped ? 1 : WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (stopped)
+    std::fprintf(stderr,
+                 "pfc: the run had failed, but the MPI job was still running %g s later (a participant that does "
+                 "not finish, or mpirun itself stuck); pfc stopped it (transport.timeout in %s)\n",
+                 config.transport.timeout, config.path.c_str());
   if (code != 0) {
     std::ifstream in(mpirun_log);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -240,7 +292,7 @@ int run_case(const CaseConfig& config, const RunOptions& options) {
 
 int serve_case(const CaseConfig& config, const RunOptions& options) {
   transport::HubOptions hub_options{config.transport, participant_names(config), run_directory(config),
-                                    config.trace.enabled};
+                                    config.trace.enabled, config.path};
   auto hub = transport::find_transport(config.transport.type).make_hub(hub_options);
   auto trace = open_trace(config);
   ProgressDisplay display(stdout, options.progress);

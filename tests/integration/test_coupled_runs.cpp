@@ -232,23 +232,38 @@ TEST(CoupledRunFaults, SilentParticipantIsStoppedAfterTheTimeout) {
   EXPECT_NE(r.output.find("raise transport.timeout"), std::string::npos) << r.output;
 }
 
-TEST(CoupledRunFaults, ParticipantThatNeverConnectsIsNamed) {
+// A participant that never connects: /bin/sleep in its place (over MPI it never
+// starts MPI either, so the coupler's intercommunicator with it never forms).
+RunResult run_with_a_participant_that_never_connects(const std::string& transport) {
   CaseOptions o;
+  o.transport = transport;
   o.connect_timeout = 2;
   o.windows = 5;
   o.elements = 10;
   o.executable["fluid"] = "/bin/sleep";
   o.extra_args["fluid"] = "\"60\"";
-  const auto dir = write_case("noconnect", o);
+  const auto dir = write_case("noconnect-" + transport, o);
   // /bin/sleep gets "--elements 10 60": give it a plain argument list instead.
   std::string text = read_file(dir / "case.yaml");
   const auto pos = text.find("[--elements, \"10\", \"60\"]");
-  ASSERT_NE(pos, std::string::npos);
-  text.replace(pos, std::strlen("[--elements, \"10\", \"60\"]"), "[\"60\"]");
+  EXPECT_NE(pos, std::string::npos);
+  if (pos != std::string::npos) text.replace(pos, std::strlen("[--elements, \"10\", \"60\"]"), "[\"60\"]");
   std::ofstream(dir / "case.yaml") << text;
-  const auto r = run_pfc(dir);
+  return run_pfc(dir);
+}
+
+TEST(CoupledRunFaults, ParticipantThatNeverConnectsIsNamed) {
+  const auto r = run_with_a_participant_that_never_connects("zmq");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_LT(r.seconds, 12);
+  EXPECT_NE(r.output.find("participant 'fluid' did not connect in 2 s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("connect_timeout"), std::string::npos) << r.output;
+}
+
+TEST(CoupledRunFaults, ParticipantThatNeverConnectsToAnMpiJobIsNamed) {
+  const auto r = run_with_a_participant_that_never_connects("mpi");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_LT(r.seconds, 15);
   EXPECT_NE(r.output.find("participant 'fluid' did not connect in 2 s"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("connect_timeout"), std::string::npos) << r.output;
 }

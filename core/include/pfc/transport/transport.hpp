@@ -30,6 +30,10 @@ class HubTransport {
   virtual bool receive(Milliseconds timeout, int& participant, Frame& frame) = 0;
   // Waits at most `timeout` until every queued frame has left this process.
   virtual void flush(Milliseconds timeout) = 0;
+  // The run failed and the participants have been told: the transport bounds
+  // the job's end (MPI: MPI_Finalize waits for every program of the job, and a
+  // participant stuck in its solver never gets there).
+  virtual void run_failed() {}
 };
 
 // Where a received payload goes: given the (validated) header, returns a buffer of

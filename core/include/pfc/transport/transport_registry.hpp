@@ -18,6 +18,7 @@ struct HubOptions {
   // polls actively (MPI); without a trace it polls lazily and leaves the cores
   // to the participants.
   bool trace = false;
+  std::string case_file;  // named in errors the transport itself reports (MPI start-up)
 };
 
 struct ClientOptions {
