@@ -834,7 +834,9 @@ int driver_main(const DriverOptions& o) {
   Plan plan;
   plan.sizes = {1000, 10000, 100000, 1000000, 10000000};
   // Round trips per size and round (the first 2 of each are not measured).
-  plan.windows = quick ? std::vector<int>{300, 200, 60, 12, 5} : std::vector<int>{1000, 600, 200, 32, 6};
+  // 1e7 doubles get 14 measured: the median of fewer swung by 20 % between
+  // rounds on a shared 2-core machine.
+  plan.windows = quick ? std::vector<int>{300, 200, 60, 12, 5} : std::vector<int>{1000, 600, 200, 40, 16};
   plan.warmup = 2;
   const int rounds_count = o.rounds > 0 ? o.rounds : quick ? 1 : 3;
   if (!o.sizes.empty()) {

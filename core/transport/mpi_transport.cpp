@@ -12,16 +12,9 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <condition_variable>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <unistd.h>
-
 #include <deque>
-#include <mutex>
-#include <string>
-#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -32,6 +25,7 @@
 #include "pfc/transport/message_assembler.hpp"
 #include "pfc/transport/transport_registry.hpp"
 #include "pfc/transport/wait.hpp"
+#include "mpi_job_watch.hpp"
 #include "mpi_pending_sends.hpp"
 #include "mpi_trace_copies.hpp"
 
@@ -41,22 +35,6 @@ namespace {
 constexpr int kFrameTag = 7001;
 constexpr int kConnectTagBase = 7100;
 using Clock = std::chrono::steady_clock;
-
-// `pfc run` names a file in this variable. The coupler creates it when the run
-// has failed (the participants have been told; the coupler then only waits in
-// MPI_Finalize for the other programs of the job), and `pfc run` stops the job
-// if it has not ended transport.timeout later: a participant stuck in its
-// solver would otherwise hold it for ever, and Open MPI 4.1's mpirun can itself
-// hang when it aborts a job whose other processes are in MPI_Finalize.
-// After a successful run no time limit applies: participants that said bye may
-// still be writing their results.
-constexpr const char* kCouplerFailedVariable = "PFC_MPI_COUPLER_FAILED";
-void mark_coupler_failed() {
-  const char* path = std::getenv(kCouplerFailedVariable);
-  if (!path) return;
-  std::FILE* f = std::fopen(path, "w");
-  if (f) std::fclose(f);
-}
 
 // MPI is initialised by the first transport that needs it and finalised at exit.
 struct MpiSession {
@@ -70,24 +48,14 @@ struct MpiSession {
     }
   }
   // Open MPI's MPI_Finalize waits for every process of the job. One that never
-  // gets there (stuck in its solver, or waiting for a coupler that failed)
-  // would hold the job forever: after finalize_limit this process leaves
-  // without it, and mpirun then stops the whole job.
+  // gets there (stuck in its solver) would hold the job forever: after a
+  // failure the wait is bounded (mpi_job_watch.hpp).
   ~MpiSession() {
     int finalised = 0;
     MPI_Finalized(&finalised);
     if (!owns || finalised) return;
-    if (finalize_limit.count() > 0) {
-      // `pfc run` stops the job after finalize_limit (mark_coupler_failed); this is for jobs started otherwise.
-      std::thread([limit = finalize_limit + std::chrono::seconds(10)] {
-        std::this_thread::sleep_for(limit);
-        std::fprintf(stderr,
-                     "pfc: MPI_Finalize still waits for other programs of the MPMD job after %lld s; leaving without "
-                     "it, so that mpirun stops the job\n",
-                     static_cast<long long>(std::chrono::duration_cast<std::chrono::seconds>(limit).count()));
-        std::_Exit(1);
-      }).detach();
-    }
+    // `pfc run` stops the job after finalize_limit (mark_coupler_failed); this is for jobs started otherwise.
+    if (finalize_limit.count() > 0) leave_job_if_finalize_waits(finalize_limit + std::chrono::seconds(10));
     MPI_Finalize();
   }
   bool owns = false;
@@ -162,83 +130,10 @@ Frame receive_frame(MPI_Message& message, int bytes) {
   return Frame(std::shared_ptr<const void>(buffer, p), p, static_cast<std::size_t>(bytes));
 }
 
-// `pfc run` names a folder in this variable (emptied before mpirun starts); a
-// participant leaves a file of its name there just before MPI_Init, so that
-// the coupler can name one that never got there (IntercommWatchdog).
-constexpr const char* kStartedDirVariable = "PFC_MPI_STARTED_DIR";
-void mpi_started_marker(const std::string& participant) {
-  const char* dir = std::getenv(kStartedDirVariable);
-  if (!dir || participant.empty()) return;
-  std::FILE* f = std::fopen((std::string(dir) + "/" + participant).c_str(), "w");
-  if (f) std::fclose(f);  // best effort: without it only the message is less precise
-}
-
-// MPI_Init and MPI_Intercomm_create wait without a time limit for the other
-// programs of the job to start MPI. A participant that never does (hung before MPI_Init, or not a pfc
-// program) would hold the job at start-up, the wait users of coupling tools
-// complain of most. The watchdog bounds it by transport.connect_timeout: it
-// names the participant and leaves the job, and mpirun then stops the rest.
-class IntercommWatchdog {
- public:
-  IntercommWatchdog(double seconds, std::string case_file, std::vector<std::string> participants)
-      : limit_(std::chrono::milliseconds(static_cast<long long>(seconds * 1000))), case_file_(std::move(case_file)),
-        participants_(std::move(participants)), thread_([this] { watch(); }) {}
-  ~IntercommWatchdog() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  void waiting_for(const std::string& participant, int application) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    participant_ = participant;
-    application_ = application;
-  }
-
- private:
-  void watch() {
-    std::unique_lock<std::mutex> lock(mutex_);
-    if (wake_.wait_for(lock, limit_, [this] { return done_; })) return;
-    // MPI_Init itself waits for every program: who has not got there is known
-    // from the marker each participant leaves just before it (mpi_started_marker).
-    std::vector<std::pair<std::string, int>> missing;
-    if (const char* dir = std::getenv(kStartedDirVariable))
-      for (std::size_t i = 0; i < participants_.size(); ++i)
-        if (::access((std::string(dir) + "/" + participants_[i]).c_str(), F_OK) != 0)
-          missing.emplace_back(participants_[i], static_cast<int>(i) + 1);
-    if (missing.empty() && !participant_.empty()) missing.emplace_back(participant_, application_);
-    const std::string advice = fmt::format("fix it, or raise transport.connect_timeout in {}",
-                                           case_file_.empty() ? "the case file" : case_file_);
-    const double seconds = std::chrono::duration<double>(limit_).count();
-    if (missing.empty())
-      std::fprintf(stderr, "pfc: the MPMD job did not start in %.3g s: MPI_Init waits for every program of it; %s\n",
-                   seconds, advice.c_str());
-    for (const auto& [name, app] : missing)
-      std::fprintf(stderr,
-                   "pfc: participant '%s' did not connect in %.3g s: application %d of the MPMD job has not started "
-                   "MPI (its executable must be a pfc participant that connects at start-up); %s\n",
-                   name.c_str(), seconds, app, advice.c_str());
-    std::fflush(stderr);
-    mark_coupler_failed();
-    std::_Exit(1);
-  }
-  std::chrono::milliseconds limit_;
-  std::string case_file_;
-  std::vector<std::string> participants_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  bool done_ = false;
-  std::string participant_;
-  int application_ = 0;
-  std::thread thread_;  // last: starts once the members above exist
-};
-
 class MpiHub final : public HubTransport {
  public:
   explicit MpiHub(const HubOptions& options) {
-    IntercommWatchdog watchdog(options.config.connect_timeout, options.case_file, options.participants);
+    MpiStartWatchdog watchdog(options.config.connect_timeout, options.case_file, options.participants);
     mpi_session();
     timeout_ = options.config.timeout;
     job_ = job_layout();
@@ -357,7 +252,7 @@ class MpiHub final : public HubTransport {
 class MpiClient final : public ClientTransport {
  public:
   explicit MpiClient(const ClientOptions& options) : name_(options.participant), assembler_({}) {
-    mpi_started_marker(name_);
+    mark_mpi_started(name_);
     mpi_session();
     job_ = job_layout();
     if (job_.my_app == 0) throw UserError("transport mpi: a participant cannot be the first application (the coupler's)");

@@ -188,7 +188,7 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
   cmd.insert(cmd.end(), config.transport.mpirun_args.begin(), config.transport.mpirun_args.end());
   // Open MPI applies -x to the application context it stands in: repeat it in each.
   // PFC_MPI_STARTED_DIR: each participant marks there that it reached MPI_Init,
-  // so that the coupler can name one that did not (core/transport/mpi_transport.cpp).
+  // so that the coupler can name one that did not (core/transport/mpi_job_watch.hpp).
   const fs::path started = fs::path(run_directory(config)) / "mpi-started";
   fs::remove_all(started);
   fs::create_directories(started);
@@ -229,7 +229,7 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
     ::_exit(127);
   }
   // Once the coupler has failed, the job gets transport.timeout to end
-  // (mpi_transport.cpp, PFC_MPI_COUPLER_FAILED); then it is stopped.
+  // (core/transport/mpi_job_watch.hpp); then it is stopped.
   int status = 0;
   std::optional<std::chrono::steady_clock::time_point> ended_at;
   bool stopped = false;
