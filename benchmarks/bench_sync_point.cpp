@@ -817,6 +817,19 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
     std::printf("| %s | %.1f | %.2f | %.1f | %.3f | %.1f | %.3f |\n", doubles_text(n).c_str(), f.checksum.median_us,
                 gbps(n, f.checksum.median_us, 1), f.trace.median_us, gbps(n, f.trace.median_us, 2), f.write.median_us,
                 gbps(n, f.write.median_us, 2));
+  // A window's trace is written no faster than by the writer alone, so in a
+  // steady run traced/untraced >= (trace window) / (untraced RT), whatever the
+  // transport does. Where this floor exceeds 2 the target is out of reach on
+  // this machine: the exchange moves bytes faster than the page cache takes them.
+  std::printf("\nTracing floor: the trace writer alone per window / the untraced pfc round trip (traced/untraced can "
+              "be no lower):\n");
+  for (const Row& r : rows) {
+    const auto f = trace_alone.find(r.n);
+    if (f == trace_alone.end() || r.traced_rounds.empty() || r.pfc.median_us <= 0) continue;
+    const double floor = f->second.trace.median_us / r.pfc.median_us;
+    std::printf("  %-8s %4s  floor %.2f%s\n", r.transport.c_str(), doubles_text(r.n).c_str(), floor,
+                floor > 2.0 ? "  (> 2: tracing <= 2x is out of reach on this machine)" : "");
+  }
 }
 
 struct DriverOptions {
