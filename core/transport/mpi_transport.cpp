@@ -396,8 +396,10 @@ class MpiClient final : public ClientTransport {
     }
     // A receiver hashes a payload this large on its HashWorker: sleeping here
     // leaves this core to that thread (measured: RT at 1e7 doubles 33 ms
-    // against 34-38 ms spinning, in alternate runs).
-    wait_all(requests, total >= kBackgroundHashBytes ? kCopiedByReceiverWait : WaitPolicy{});
+    // against 34-38 ms spinning, in alternate runs). Not with a trace copy:
+    // the coupler takes it in 1 MiB chunks, and noticing each one late cost
+    // more (traced 1e6: 7.0-8.0 ms sleeping, 6.0-6.8 ms spinning).
+    wait_all(requests, total >= kBackgroundHashBytes && !copy_to_coupler ? kCopiedByReceiverWait : WaitPolicy{});
   }
 
   bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {
