@@ -820,12 +820,15 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
   // A window's trace is written no faster than by the writer alone, so in a
   // steady run traced/untraced >= (trace window) / (untraced RT), whatever the
   // transport does. Where this floor exceeds 2 the target is out of reach on
-  // this machine: the exchange moves bytes faster than the page cache takes them.
-  std::printf("\nTracing floor: the trace writer alone per window / the untraced pfc round trip (traced/untraced can "
-              "be no lower):\n");
+  // this machine: the exchange moves bytes faster than the page cache takes
+  // them. Only from 1e6 doubles: the writer-alone window includes a flush(),
+  // which the recorder skips while later windows queue up, so for small
+  // windows it overstates the writer's share.
+  std::printf("\nTracing floor from 1e6 doubles: the trace writer alone per window / the untraced pfc round trip "
+              "(traced/untraced can be no lower):\n");
   for (const Row& r : rows) {
     const auto f = trace_alone.find(r.n);
-    if (f == trace_alone.end() || r.traced_rounds.empty() || r.pfc.median_us <= 0) continue;
+    if (r.n < 1000000 || f == trace_alone.end() || r.traced_rounds.empty() || r.pfc.median_us <= 0) continue;
     const double floor = f->second.trace.median_us / r.pfc.median_us;
     std::printf("  %-8s %4s  floor %.2f%s\n", r.transport.c_str(), doubles_text(r.n).c_str(), floor,
                 floor > 2.0 ? "  (> 2: tracing <= 2x is out of reach on this machine)" : "");
