@@ -10,8 +10,9 @@
 #include <malloc.h>
 #include <unistd.h>
 
-#include <filesystem>
+#include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <zmq.hpp>
@@ -95,9 +96,19 @@ class ZmqHub final : public HubTransport {
 
   std::string endpoint() const override { return endpoint_; }
 
+  // A participant that is gone (or not yet connected) cannot be sent to: the
+  // frame is dropped. Why it went, the coupler learns from what it sent last
+  // (an error, its bye), from the process watch or from its silence; throwing
+  // here instead ended `pfc run` with an uncaught "Host unreachable" when the
+  // coupler sent an advance to a participant whose error frame was still queued.
   void send(int participant, const Frame& frame) override {
     const std::string& id = names_.at(participant);
-    socket_.send(zmq::buffer(id), zmq::send_flags::sndmore);
+    try {
+      socket_.send(zmq::buffer(id), zmq::send_flags::sndmore);
+    } catch (const zmq::error_t& e) {
+      if (e.num() == EHOSTUNREACH) return;  // router_mandatory: no such peer now; nothing was queued
+      throw;
+    }
     socket_.send(shared_message(frame), zmq::send_flags::none);
   }
 
