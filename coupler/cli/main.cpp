@@ -97,5 +97,10 @@ int main(int argc, char** argv) {
   } catch (const pfc::UserError& e) {
     std::fprintf(stderr, "pfc: %s\n", e.what());
     return 2;
+  } catch (const std::exception& e) {
+    // Not a user error: a bug or a library failing underneath (the children and
+    // the trace are closed by their destructors on the way here).
+    std::fprintf(stderr, "pfc: internal error: %s; please report it with the run's logs\n", e.what());
+    return 3;
   }
 }
