@@ -134,21 +134,6 @@ void expect_dummies_checked_everything(const fs::path& dir, std::uint64_t window
   }
 }
 
-// Data messages in a trace and the last window they belong to.
-struct DataInTrace {
-  std::uint64_t messages = 0, last_window = 0;
-};
-DataInTrace data_in_trace(const fs::path& file) {
-  pfc::trace::TraceReader trace(file.string());
-  DataInTrace d;
-  for (std::size_t i = 0; i < trace.size(); ++i)
-    if (trace.header(i).kind == MessageKind::data) {
-      ++d.messages;
-      d.last_window = std::max(d.last_window, trace.header(i).sync_point);
-    }
-  return d;
-}
-
 }  // namespace
 
 TEST(CoupledRun, ZeroMqIpcExchangesEveryValueBitwiseFor100Windows) {
@@ -200,6 +185,24 @@ TEST(CoupledRun, LargeArraysArriveBitwiseOverZeroMqAndMpi) {
   }
 }
 
+// After a participant died: the trace opens, and every window that all three
+// participants acknowledged (windows 0 .. n-1) holds its 5 data messages, the
+// guarantee protocols/README.md gives. n must lie in [at_least, at_most].
+void expect_acknowledged_windows_complete(const fs::path& trace_file, std::uint64_t at_least, std::uint64_t at_most) {
+  pfc::trace::TraceReader trace(trace_file.string());
+  std::map<std::uint64_t, int> acks, data;
+  for (std::size_t i = 0; i < trace.size(); ++i) {
+    const auto h = trace.header(i);
+    if (h.kind == MessageKind::ack) ++acks[h.sync_point];
+    if (h.kind == MessageKind::data) ++data[h.sync_point];
+  }
+  std::uint64_t acknowledged = 0;
+  while (acks[acknowledged] == 3) ++acknowledged;
+  EXPECT_GE(acknowledged, at_least);
+  EXPECT_LE(acknowledged, at_most);
+  for (std::uint64_t w = 0; w < acknowledged; ++w) EXPECT_EQ(data[w], 5) << "window " << w;
+}
+
 TEST(CoupledRunFaults, KilledParticipantEndsTheRunNamingItWithAReadableTrace) {
   CaseOptions o;
   o.timeout = 5;
@@ -212,20 +215,25 @@ TEST(CoupledRunFaults, KilledParticipantEndsTheRunNamingItWithAReadableTrace) {
   EXPECT_NE(r.output.find("participant 'dem'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("killed by signal 9"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("at sync point 50"), std::string::npos) << r.output;
-  // The trace is readable and holds the 50 completed windows.
-  const auto data = data_in_trace(dir / "trace.h5");
-  EXPECT_GE(data.messages, 50u * 5);
-  EXPECT_EQ(data.last_window, 49u);
+  // The trace is readable, and every window that all three acknowledged holds
+  // its 5 data messages. Acks go in batches (at most one per ms while a
+  // participant is busy): dem may die holding the acks of its last windows.
+  expect_acknowledged_windows_complete(dir / "trace.h5", 40, 50);
 }
 
-TEST(CoupledRunFaults, SilentParticipantIsStoppedAfterTheTimeout) {
+// body stops answering at window 10 (no heartbeat), with a 2 s silence timeout.
+RunResult run_with_a_participant_that_goes_silent(const std::string& transport) {
   CaseOptions o;
+  o.transport = transport;
   o.timeout = 2;
   o.windows = 20;
   o.elements = 100;
   o.extra_args["body"] = "--hang-at-window, \"10\"";
-  const auto dir = write_case("hang", o);
-  const auto r = run_pfc(dir);
+  return run_pfc(write_case("hang-" + transport, o));
+}
+
+TEST(CoupledRunFaults, SilentParticipantIsStoppedAfterTheTimeout) {
+  const auto r = run_with_a_participant_that_goes_silent("zmq");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_LT(r.seconds, 15);
   EXPECT_NE(r.output.find("participant 'body' sent nothing in 2 s at sync point 10"), std::string::npos) << r.output;
@@ -280,13 +288,19 @@ TEST(CoupledRunFaults, ParticipantReportingAnErrorStopsEveryone) {
   EXPECT_NE(r.output.find("--fail-at-window"), std::string::npos) << r.output;
 }
 
-TEST(CoupledRunFaults, HandshakeRefusesParticipantWhoseFieldsDifferFromTheCase) {
+// body announces offers that differ from the case file: refused at connect.
+RunResult run_with_a_participant_refused_at_connect(const std::string& transport) {
   CaseOptions o;
+  o.transport = transport;
+  o.timeout = 3;
   o.windows = 5;
   o.elements = 10;
   o.extra_args["body"] = "--offers, body_kinematics, --offers, body_pressure";
-  const auto dir = write_case("mismatch", o);
-  const auto r = run_pfc(dir);
+  return run_pfc(write_case("mismatch-" + transport, o));
+}
+
+TEST(CoupledRunFaults, HandshakeRefusesParticipantWhoseFieldsDifferFromTheCase) {
+  const auto r = run_with_a_participant_refused_at_connect("zmq");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("participant 'body'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("refused at connect: it offers [body_kinematics, body_pressure], the case file says "
@@ -299,30 +313,16 @@ TEST(CoupledRunFaults, HandshakeRefusesParticipantWhoseFieldsDifferFromTheCase) 
 // the job: a participant that hangs, or one still waiting for its welcome when
 // another is refused, must not hold the job after the coupler has failed.
 TEST(CoupledRunFaults, SilentParticipantInAnMpiJobEndsTheJobAfterTheTimeout) {
-  CaseOptions o;
-  o.transport = "mpi";
-  o.timeout = 2;
-  o.windows = 20;
-  o.elements = 100;
-  o.extra_args["body"] = "--hang-at-window, \"10\"";
-  const auto dir = write_case("mpi-hang", o);
-  const auto r = run_pfc(dir);
+  const auto r = run_with_a_participant_that_goes_silent("mpi");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_LT(r.seconds, 2 * o.timeout + 15) << "silence timeout, then the coupler's bounded MPI_Finalize";
+  EXPECT_LT(r.seconds, 2 * 2 + 15) << "silence timeout, then the failed job's bounded end";
   EXPECT_NE(r.output.find("participant 'body' sent nothing in 2 s at sync point 10"), std::string::npos) << r.output;
 }
 
 TEST(CoupledRunFaults, HandshakeRefusalInAnMpiJobEndsTheJob) {
-  CaseOptions o;
-  o.transport = "mpi";
-  o.timeout = 3;
-  o.windows = 5;
-  o.elements = 10;
-  o.extra_args["body"] = "--offers, body_kinematics, --offers, body_pressure";
-  const auto dir = write_case("mpi-mismatch", o);
-  const auto r = run_pfc(dir);
+  const auto r = run_with_a_participant_refused_at_connect("mpi");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_LT(r.seconds, 2 * o.timeout + 15);
+  EXPECT_LT(r.seconds, 2 * 3 + 15);
   EXPECT_NE(r.output.find("participant 'body'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("refused at connect: it offers [body_kinematics, body_pressure]"), std::string::npos)
       << r.output;
@@ -345,16 +345,5 @@ TEST(CoupledRunFaults, KilledParticipantInAnMpiJobIsNamedAndTheTraceStaysReadabl
   // its 5 data messages (protocols/README.md: copies reach the coupler before
   // the ack that completes their window; copies of later windows may still
   // have been in a participant's batch when mpirun stopped the job).
-  pfc::trace::TraceReader trace((dir / "trace.h5").string());
-  std::map<std::uint64_t, int> acks, data;
-  for (std::size_t i = 0; i < trace.size(); ++i) {
-    const auto h = trace.header(i);
-    if (h.kind == MessageKind::ack) ++acks[h.sync_point];
-    if (h.kind == MessageKind::data) ++data[h.sync_point];
-  }
-  std::uint64_t acknowledged = 0;  // windows 0 .. acknowledged-1 acknowledged by all three
-  while (acks[acknowledged] == 3) ++acknowledged;
-  EXPECT_GE(acknowledged, 10u) << "the dummies run 30 windows before dem dies";
-  EXPECT_LE(acknowledged, 30u);
-  for (std::uint64_t w = 0; w < acknowledged; ++w) EXPECT_EQ(data[w], 5) << "window " << w;
+  expect_acknowledged_windows_complete(dir / "trace.h5", 10, 30);
 }
