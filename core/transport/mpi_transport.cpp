@@ -357,13 +357,20 @@ class MpiClient final : public ClientTransport {
     const std::uint64_t total = header.payload_bytes;
     std::vector<std::pair<std::uint64_t, std::size_t>> posted;  // (end offset, request) of each chunk, in order
     std::size_t oldest = 0;                                      // first of them not known to be done
+    // While the receivers copy: a receiver hashes a payload this large on its
+    // HashWorker, and sleeping here leaves this core to that thread (RT at 1e7
+    // doubles 33 ms against 34-38 ms spinning, in alternate runs). Not with a
+    // trace copy: the coupler takes it in 1 MiB chunks, and noticing each one
+    // late cost more (traced 1e6: 7.0-8.0 ms sleeping, 6.0-6.8 ms spinning).
+    const WaitPolicy while_receivers_copy =
+        total >= kBackgroundHashBytes && !copy_to_coupler ? kCopiedByReceiverWait : WaitPolicy{};
     for (std::uint64_t offset = 0; offset < total; offset += kChunkBytes) {
       // Hash at most kHashAhead beyond what the receivers have taken: they
       // then copy each chunk from cache soon after its hash, rather than from
       // memory while this process streams further ahead (two streams through
       // memory at once slowed the copy: RT at 1e7 doubles 30-33 ms against
       // 34-38 ms unthrottled, in alternate runs).
-      Backoff backoff(kCopiedByReceiverWait);
+      Backoff backoff(while_receivers_copy);
       while (oldest < posted.size() && posted[oldest].first + kHashAhead <= offset) {
         int flag = 0;
         MPI_Test(&requests[posted[oldest].second], &flag, MPI_STATUS_IGNORE);
@@ -394,12 +401,7 @@ class MpiClient final : public ClientTransport {
       requests.emplace_back();
       MPI_Isend(trailer.data(), protocol::kTrailerSize, MPI_BYTE, r.rank, kFrameTag, r.comm, &requests.back());
     }
-    // A receiver hashes a payload this large on its HashWorker: sleeping here
-    // leaves this core to that thread (measured: RT at 1e7 doubles 33 ms
-    // against 34-38 ms spinning, in alternate runs). Not with a trace copy:
-    // the coupler takes it in 1 MiB chunks, and noticing each one late cost
-    // more (traced 1e6: 7.0-8.0 ms sleeping, 6.0-6.8 ms spinning).
-    wait_all(requests, total >= kBackgroundHashBytes && !copy_to_coupler ? kCopiedByReceiverWait : WaitPolicy{});
+    wait_all(requests, while_receivers_copy);
   }
 
   bool receive(Milliseconds timeout, protocol::Header& header, const PayloadSink& sink) override {
