@@ -23,10 +23,9 @@
 #include <thread>
 #include <vector>
 
-namespace pfc::transport {
+#include "pfc/transport/transport_registry.hpp"  // kMpiStartedDirVariable, kMpiCouplerFailedVariable
 
-inline constexpr const char* kMpiStartedDirVariable = "PFC_MPI_STARTED_DIR";
-inline constexpr const char* kMpiCouplerFailedVariable = "PFC_MPI_COUPLER_FAILED";
+namespace pfc::transport {
 
 void mark_mpi_started(const std::string& participant);  // best effort: without it the message is less precise
 void mark_coupler_failed();

@@ -187,19 +187,19 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
   for (const char* a : {"--oversubscribe", "--bind-to", "none", "--mca", "mpi_yield_when_idle", "1"}) cmd.push_back(a);
   cmd.insert(cmd.end(), config.transport.mpirun_args.begin(), config.transport.mpirun_args.end());
   // Open MPI applies -x to the application context it stands in: repeat it in each.
-  // PFC_MPI_STARTED_DIR: each participant marks there that it reached MPI_Init,
+  // kMpiStartedDirVariable: each participant marks there that it reached MPI_Init,
   // so that the coupler can name one that did not (core/transport/mpi_job_watch.hpp).
   const fs::path started = fs::path(run_directory(config)) / "mpi-started";
   fs::remove_all(started);
   fs::create_directories(started);
-  // PFC_MPI_COUPLER_FAILED: the coupler creates this file when the run failed;
+  // kMpiCouplerFailedVariable: the coupler creates this file when the run failed;
   // the job then gets transport.timeout to end before pfc stops it.
   const fs::path coupler_failed = fs::path(run_directory(config)) / "mpi-coupler-failed";
   fs::remove(coupler_failed);
   const std::vector<std::string> env{"-x", "PFC_TRANSPORT=mpi", "-x", "PFC_CASE=" + config.path, "-x",
                                      fmt::format("PFC_TIMEOUT={}", config.transport.timeout), "-x",
-                                     "PFC_MPI_STARTED_DIR=" + started.string(), "-x",
-                                     "PFC_MPI_COUPLER_FAILED=" + coupler_failed.string()};
+                                     std::string(transport::kMpiStartedDirVariable) + "=" + started.string(), "-x",
+                                     std::string(transport::kMpiCouplerFailedVariable) + "=" + coupler_failed.string()};
   cmd.insert(cmd.end(), env.begin(), env.end());
   cmd.insert(cmd.end(), {"-np", "1", options.pfc_executable, "serve", config.path});
   if (!options.progress) cmd.push_back("--no-progress");
@@ -231,13 +231,13 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
   // Once the coupler has failed, the job gets transport.timeout to end
   // (core/transport/mpi_job_watch.hpp); then it is stopped.
   int status = 0;
-  std::optional<std::chrono::steady_clock::time_point> ended_at;
+  std::optional<std::chrono::steady_clock::time_point> failed_at;  // when the coupler's marker appeared
   bool stopped = false;
   while (::waitpid(pid, &status, WNOHANG) == 0) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    if (!ended_at && fs::exists(coupler_failed)) ended_at = std::chrono::steady_clock::now();
-    if (ended_at && !stopped &&
-        std::chrono::steady_clock::now() - *ended_at > std::chrono::duration<double>(config.transport.timeout)) {
+    if (!failed_at && fs::exists(coupler_failed)) failed_at = std::chrono::steady_clock::now();
+    if (failed_at && !stopped &&
+        std::chrono::steady_clock::now() - *failed_at > std::chrono::duration<double>(config.transport.timeout)) {
       kill_process_and_children(pid);
       stopped = true;
     }

@@ -21,6 +21,11 @@ struct HubOptions {
   std::string case_file;  // named in errors the transport itself reports (MPI start-up)
 };
 
+// Environment variables `pfc run` sets for the programs of an MPMD job (the
+// bounds on its start and end: core/transport/mpi_job_watch.hpp).
+inline constexpr const char* kMpiStartedDirVariable = "PFC_MPI_STARTED_DIR";        // folder of start markers
+inline constexpr const char* kMpiCouplerFailedVariable = "PFC_MPI_COUPLER_FAILED";  // created when the run failed
+
 struct ClientOptions {
   std::string participant;  // name
   std::string endpoint;     // from the hub (PFC_ENDPOINT); unused by mpi
