@@ -22,6 +22,21 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 include(Dependencies)
 
+# ccache, when installed, keeps rebuilds of the OpenFOAM and LIGGGHTS adapters short.
+find_program(PFC_CCACHE ccache)
+if(PFC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${PFC_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${PFC_CCACHE})
+endif()
+
+# Warnings on for pfc's own code (the solvers' headers are SYSTEM includes).
+# PFC_WERROR (on in CI) turns every warning into an error, so none can land.
+option(PFC_WERROR "Treat warnings in pfc's own code as errors" OFF)
+add_compile_options(-Wall -Wextra)
+if(PFC_WERROR)
+  add_compile_options(-Werror)
+endif()
+
 add_subdirectory(protocols/codec)
 add_subdirectory(core)
 add_subdirectory(coupler)
