@@ -6,7 +6,8 @@
 // it (a rendezvous), or, for small eager frames, once the receiver has freed
 // the sender's fragments. Either way a producer sending its copy straight to
 // the coupler waited for the coupler to be scheduled, on two cores behind the
-// two participants: a traced 1e3-double sync point took 4-5x the untraced one.
+// two participants, which made small traced sync points several times slower
+// than untraced ones (docs/benchmarks.md, section "Why the transports are built as they are").
 // Instead, copies whose payload travels in the header's frame (<= kInlineBytes)
 // are gathered into a **batch**, one MPI message of at most kChunkBytes with
 // tag kBatchTag, shipped when full, before any other message to the coupler

@@ -1,8 +1,8 @@
 #pragma once
 // Reused chunk buffers. A fresh 1 MiB buffer per chunk costs 256 page faults:
 // glibc hands blocks of that size back to the kernel when they are freed, so
-// every new one is faulted in again (22 % of all CPU time of a traced 1e7-double
-// run, docs/benchmarks.md). Buffers taken from the pool go back to it when the
+// every new one is faulted in again (docs/benchmarks.md, section "glibc malloc
+// and 1 MiB frames"). Buffers taken from the pool go back to it when the
 // last reference drops (on any thread: ZeroMQ's I/O thread frees sent frames),
 // and the pool keeps up to a bounded number of them for reuse.
 #include <cstddef>

@@ -9,9 +9,10 @@
 
 namespace pfc::transport {
 
-// Large arrays travel as 1 MiB chunks: measured here, ZeroMQ moves 1 MB frames
-// at about 1.2 GB/s but a single 80 MB frame at 0.2 GB/s, and chunks let the
-// receiver check and place the array while the rest is still arriving.
+// Large arrays travel as 1 MiB chunks: ZeroMQ moves frames of this size much
+// faster than one frame of the whole array (docs/benchmarks.md, section "Why the transports are built as they are"),
+// and chunks let the receiver check and place the array while the rest is
+// still arriving.
 inline constexpr std::size_t kChunkBytes = std::size_t{1} << 20;
 // A message whose payload is at most this large travels as one frame, header
 // and payload together: one transport message per hop instead of two halves the

@@ -1,9 +1,9 @@
 #pragma once
 // Hashes a large payload's chunks on a thread of its own while the receiving
 // thread takes in the next chunks. Over MPI's shared memory the receiver does
-// the copying and the sender's core is idle meanwhile: hashing in series with
-// the copies made a 1e7-double exchange take twice the raw transfer
-// (docs/benchmarks.md); on the worker the check overlaps them.
+// the copying and the sender's core is idle meanwhile: hashed in series with
+// the copies, the check dominated a large exchange (docs/benchmarks.md,
+// section "Reading the figures", large arrays); on the worker it overlaps them.
 //
 // Use (MessageAssembler): `start()` a hash when a large message's header is
 // in, `add()` each chunk once it is in place, `digest()` after the last one
