@@ -104,3 +104,27 @@ TEST(Scheduler, DescribeNamesStepsReadsAndSends) {
   EXPECT_NE(text.find("reads  particle_forces    none yet"), std::string::npos) << text;
   EXPECT_NE(text.find("sends  body_kinematics    -> fluid, dem"), std::string::npos) << text;
 }
+
+// The case-file loader (core, below the scheduler) keeps its own list of the
+// schemes for validation: it must name exactly the registry's schemes.
+TEST(CouplingSchemeRegistry, TheCaseFileAcceptsExactlyTheRegisteredSchemes) {
+  const auto names = scheduler::coupling_scheme_names();
+  ASSERT_FALSE(names.empty());
+  std::string listed;
+  for (const auto& name : names) {
+    listed += (listed.empty() ? "" : ", ") + name;
+    const auto c = load_with_scheme("scheme:\n  type: " + name + "\n");
+    EXPECT_EQ(scheduler::make_coupling_scheme(c)->name(), name);
+  }
+  try {
+    load_with_scheme("scheme:\n  type: no_such_scheme\n");
+    FAIL() << "an unknown scheme was accepted";
+  } catch (const UserError& e) {
+    const std::string message = e.what();
+    const std::string expected = "expected one of: " + listed;
+    const auto pos = message.find(expected);
+    ASSERT_NE(pos, std::string::npos) << message;
+    const auto end = pos + expected.size();
+    EXPECT_TRUE(end == message.size() || message[end] == '\n') << "the loader lists more schemes: " << message;
+  }
+}
