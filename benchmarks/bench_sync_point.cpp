@@ -54,7 +54,8 @@
 #include "pfc/core/case_config.hpp"
 #include "pfc/protocol/codec.hpp"
 #include "pfc/core/user_error.hpp"
-#include "pfc/coupler/child_processes.hpp"
+#include "pfc/transport/child_processes.hpp"
+#include "pfc/transport/frame_memory.hpp"
 #include "pfc/coupler/coupler.hpp"
 #include "pfc/trace/trace_writer.hpp"
 #include "pfc/transport/frame.hpp"
@@ -548,14 +549,14 @@ class TimingHub final : public pfc::transport::HubTransport {
  public:
   explicit TimingHub(pfc::transport::HubTransport& inner) : inner_(inner), started_(Clock::now()) {}
   std::string endpoint() const override { return inner_.endpoint(); }
-  void send(int participant, const pfc::transport::Frame& frame) override {
+  void send(int participant, const pfc::protocol::Header& header, const void* payload) override {
     const auto t0 = Clock::now();
-    inner_.send(participant, frame);
+    inner_.send(participant, header, payload);
     send_ += Clock::now() - t0;
   }
-  bool receive(pfc::transport::Milliseconds timeout, int& participant, pfc::transport::Frame& frame) override {
+  bool receive(pfc::transport::Milliseconds timeout, int& participant, pfc::transport::HubMessage& message) override {
     const auto t0 = Clock::now();
-    const bool got = inner_.receive(timeout, participant, frame);
+    const bool got = inner_.receive(timeout, participant, message);
     receive_ += Clock::now() - t0;
     return got;
   }
@@ -585,7 +586,7 @@ int serve_main(const std::string& case_file) {
   std::printf("%s\n", timed.summary().c_str());
   trace.reset();
   std::printf("coupler: %llu windows in %.3f s, %.1f MB forwarded\n", static_cast<unsigned long long>(summary.windows),
-              summary.wall_seconds, summary.bytes_forwarded / 1e6);
+              summary.wall_seconds, summary.bytes_exchanged / 1e6);
   return 0;
 }
 
@@ -650,10 +651,11 @@ Results run_pfc(const RunSpec& spec, const Plan& plan, bool trace, const std::st
     run_checked(cmd, dir + "/mpi-" + tag + ".log", "the MPI run (" + tag + ")");
   } else {
     // As `pfc run` does for zmq: the coupler here, the participants as children.
+    pfc::transport::keep_received_frame_memory(pfc::transport::FrameMemory::coupler);
     pfc::transport::HubOptions hub_options{config.transport, names_of(config), dir, config.trace.enabled};
     auto hub = pfc::transport::find_transport(config.transport.type).make_hub(hub_options);
     auto tracer = open_trace(config);
-    pfc::coupler::ChildProcesses children;
+    pfc::transport::ChildProcesses children;
     for (const auto& p : config.participants)
       children.start(p,
                      {{"PFC_PARTICIPANT", p.name},

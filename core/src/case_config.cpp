@@ -29,6 +29,7 @@
 
 #include "pfc/core/user_error.hpp"
 #include "pfc/transport/transport_registry.hpp"
+#include "pfc/transport/transport_section.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,9 +40,9 @@ using Vars = std::vector<std::pair<std::string, std::string>>;
 
 constexpr long long kFormatVersion = 1;
 const std::vector<std::string> kRoles{"fluid", "dem", "body"};
-const std::vector<std::string> kZmqProtocols{"ipc", "tcp"};
-// The coupling schemes the coupler implements. There is no scheme registry yet;
-// extend this list together with the coupler when a scheme is added.
+// The coupling schemes of the coupler's scheme registry
+// (coupler/scheduler/coupling_scheme_registry.cpp), which lives above the core
+// and so cannot be asked here; a unit test holds the two lists together.
 const std::vector<std::string> kSchemes{"serial_staggered"};
 // A ratio such as window/dt counts as an integer when it is within this
 // relative distance of one: decimal time steps (1e-5) are not exact in binary.
@@ -544,42 +545,84 @@ void read_time(const MapView& root, CaseConfig& config, std::optional<Item>& end
       config.end_time = *v;
 }
 
+// A transport's own keys of the transport mapping, for its read_settings():
+// values are read and reported as everywhere else in the file.
+class TransportKeys final : public transport::TransportSection {
+ public:
+  TransportKeys(const MapView* map, Problems& problems) : map_(map), problems_(problems) {}
+
+  std::optional<std::string> text(const std::string& key, const std::string& expected) override {
+    const auto item = get(key);
+    return item ? read_nonempty_string(*item, expected, problems_) : std::nullopt;
+  }
+  std::optional<std::string> choice(const std::string& key, const std::vector<std::string>& choices,
+                                    const std::string& what) override {
+    const auto item = get(key);
+    if (!item) return std::nullopt;
+    auto value = read_string(*item, fmt::format("one of: {}", fmt::join(choices, ", ")), problems_);
+    if (!value) return std::nullopt;
+    check_choice(*item, *value, choices, what, problems_);
+    if (std::find(choices.begin(), choices.end(), *value) == choices.end()) return std::nullopt;
+    return value;
+  }
+  std::optional<long long> integer(const std::string& key, long long min, long long max,
+                                   const std::string& expected) override {
+    const auto item = get(key);
+    return item ? read_integer(*item, min, max, expected, problems_) : std::nullopt;
+  }
+  std::optional<std::vector<std::string>> text_list(const std::string& key, const std::string& expected) override {
+    const auto item = get(key);
+    if (!item) return std::nullopt;
+    const auto list = read_string_list(*item, expected, problems_);
+    if (!list) return std::nullopt;
+    std::vector<std::string> values;
+    for (const auto& [value, _] : *list) values.push_back(value);
+    return values;
+  }
+
+ private:
+  std::optional<Item> get(const std::string& key) const { return map_ ? map_->get(key) : std::nullopt; }
+  const MapView* map_;  // null: the file has no transport mapping
+  Problems& problems_;
+};
+
+// The keys every transport has are read here; each registered transport reads
+// and checks its own keys (so a mistake in them is reported whichever transport
+// is selected), and the selected one's settings are kept.
 void read_transport(const MapView& root, TransportConfig& transport, Context& ctx) {
-  const auto item = root.get("transport");
-  if (!item) return;
-  const MapView map(*item,
-                    {"type", "zmq_protocol", "tcp_host", "tcp_port", "timeout", "connect_timeout", "mpirun_args"},
-                    "a mapping with keys type, zmq_protocol, tcp_host, tcp_port, timeout, connect_timeout, "
-                    "mpirun_args",
-                    ctx.problems);
+  std::vector<std::string> keys{"type", "timeout", "connect_timeout"};
+  std::string expected = "a mapping with keys type, timeout, connect_timeout";
   const auto names = transport::transport_names();
-  if (const auto type = map.get("type"))
-    if (auto v = read_string(*type, fmt::format("a transport name: {}", fmt::join(names, ", ")), ctx.problems)) {
-      check_choice(*type, *v, names, "transport", ctx.problems);
-      transport.type = *v;
-    }
-  if (const auto protocol = map.get("zmq_protocol"))
-    if (auto v = read_string(*protocol, "ipc or tcp", ctx.problems)) {
-      check_choice(*protocol, *v, kZmqProtocols, "zmq protocol (ipc: one host, tcp: several hosts)", ctx.problems);
-      transport.zmq_protocol = *v;
-    }
-  if (const auto host = map.get("tcp_host"))
-    if (auto v = read_nonempty_string(*host, "a host name or IP address, e.g. 127.0.0.1", ctx.problems))
-      transport.tcp_host = *v;
-  if (const auto port = map.get("tcp_port"))
-    if (auto v = read_integer(*port, 0, 65535, "a TCP port, 0 (pick a free one) to 65535", ctx.problems))
-      transport.tcp_port = static_cast<int>(*v);
-  if (const auto timeout = map.get("timeout"))
-    if (auto v = read_positive_number(*timeout, "the longest silence of a participant in seconds, > 0, e.g. 30",
-                                      ctx.problems))
-      transport.timeout = *v;
-  if (const auto timeout = map.get("connect_timeout"))
-    if (auto v = read_positive_number(*timeout, "the longest wait for all participants in seconds, > 0, e.g. 60",
-                                      ctx.problems))
-      transport.connect_timeout = *v;
-  if (const auto args = map.get("mpirun_args"))
-    if (auto list = read_string_list(*args, "a list of mpirun arguments, e.g. [--oversubscribe]", ctx.problems))
-      for (const auto& [arg, _] : *list) transport.mpirun_args.push_back(arg);
+  for (const auto& name : names) {
+    const auto& factory = transport::find_transport(name);
+    if (factory.keys.empty()) continue;
+    keys.insert(keys.end(), factory.keys.begin(), factory.keys.end());
+    expected += fmt::format(", {} ({})", fmt::join(factory.keys, ", "), name);
+  }
+  std::optional<MapView> map;
+  if (const auto item = root.get("transport")) map.emplace(*item, keys, expected, ctx.problems);
+  if (map) {
+    if (const auto type = map->get("type"))
+      if (auto v = read_string(*type, fmt::format("a transport name: {}", fmt::join(names, ", ")), ctx.problems)) {
+        check_choice(*type, *v, names, "transport", ctx.problems);
+        transport.type = *v;
+      }
+    if (const auto timeout = map->get("timeout"))
+      if (auto v = read_positive_number(*timeout, "the longest silence of a participant in seconds, > 0, e.g. 30",
+                                        ctx.problems))
+        transport.timeout = *v;
+    if (const auto timeout = map->get("connect_timeout"))
+      if (auto v = read_positive_number(*timeout, "the longest wait for all participants in seconds, > 0, e.g. 60",
+                                        ctx.problems))
+        transport.connect_timeout = *v;
+  }
+  for (const auto& name : names) {
+    const auto& factory = transport::find_transport(name);
+    if (!factory.read_settings) continue;
+    TransportKeys section(map ? &*map : nullptr, ctx.problems);
+    auto settings = factory.read_settings(section);
+    if (name == transport.type) transport.settings = std::move(settings);
+  }
 }
 
 // Reads scheme.type; returns the scheme.order list, checked later against the participants.

@@ -5,8 +5,8 @@
 // MPI (hung before it, or not a pfc program) held the job at start-up, and one
 // stuck in its solver held it at the end, after the coupler had failed.
 //
-// `pfc run` (coupler/coupler/run_case.cpp) and the programs it starts agree on
-// two paths, passed in the environment:
+// `pfc run` (its MPI launch, mpi_launch.cpp) and the programs it starts agree
+// on two paths, passed in the environment:
 // - PFC_MPI_STARTED_DIR, a folder emptied before mpirun starts: a participant
 //   leaves a file of its name there just before MPI_Init (mark_mpi_started), so
 //   that the coupler can name one that never got there (MpiStartWatchdog);
@@ -23,9 +23,10 @@
 #include <thread>
 #include <vector>
 
-#include "pfc/transport/transport_registry.hpp"  // kMpiStartedDirVariable, kMpiCouplerFailedVariable
-
 namespace pfc::transport {
+
+inline constexpr const char* kMpiStartedDirVariable = "PFC_MPI_STARTED_DIR";        // folder of start markers
+inline constexpr const char* kMpiCouplerFailedVariable = "PFC_MPI_COUPLER_FAILED";  // created when the run failed
 
 void mark_mpi_started(const std::string& participant);  // best effort: without it the message is less precise
 void mark_coupler_failed();

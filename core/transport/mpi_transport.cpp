@@ -23,8 +23,10 @@
 #include "pfc/protocol/codec.hpp"
 #include "pfc/transport/buffer_pool.hpp"
 #include "pfc/transport/message_assembler.hpp"
+#include "pfc/transport/mpi_settings.hpp"
 #include "pfc/transport/transport_registry.hpp"
 #include "pfc/transport/wait.hpp"
+#include "hub_frames.hpp"
 #include "mpi_job_watch.hpp"
 #include "mpi_pending_sends.hpp"
 #include "mpi_trace_copies.hpp"
@@ -148,6 +150,7 @@ class MpiHub final : public HubTransport {
       MPI_Intercomm_create(job_.local, 0, MPI_COMM_WORLD, job_.leaders[i + 1], kConnectTagBase + i + 1, &inter);
       peers_.push_back(inter);
     }
+    assembler_ = MessageAssembler::keeping_frames(options.participants.size());
   }
   ~MpiHub() override {
     flush(Milliseconds(5000));
@@ -164,19 +167,49 @@ class MpiHub final : public HubTransport {
     mark_coupler_failed();
   }
 
-  void send(int participant, const Frame& frame) override {
+  void send(int participant, const protocol::Header& header, const void* payload) override {
     pending_.progress();
-    MPI_Request request;
-    MPI_Isend(frame.data(), static_cast<int>(frame.size()), MPI_BYTE, 0, kFrameTag, peers_.at(participant), &request);
-    pending_.add(request, frame.owner(), frame.size());
+    for (const Frame& frame : frames_of_message(header, payload)) {
+      MPI_Request request;
+      MPI_Isend(frame.data(), static_cast<int>(frame.size()), MPI_BYTE, 0, kFrameTag, peers_.at(participant),
+                &request);
+      pending_.add(request, frame.owner(), frame.size());
+    }
   }
 
+  // Frames until one completes a message (or `timeout`): each participant's
+  // frames go through the assembler in the order MPI matched them.
+  bool receive(Milliseconds timeout, int& participant, HubMessage& message) override {
+    const auto deadline = Clock::now() + timeout;
+    for (;;) {
+      Frame frame;
+      const auto left = std::max(Milliseconds(0), std::chrono::duration_cast<Milliseconds>(deadline - Clock::now()));
+      if (!next_frame(left, participant, frame)) return false;
+      try {
+        if (assembler_.arrived(static_cast<std::size_t>(participant), frame, message)) return true;
+      } catch (const protocol::DecodeError& e) {
+        throw MalformedMessage(participant, e.what());
+      }
+    }
+  }
+
+  void flush(Milliseconds timeout) override {
+    wait_until(
+        Clock::now() + timeout,
+        [&] {
+          pending_.progress();
+          return pending_.empty();
+        },
+        kLazyWait);
+  }
+
+ private:
   // The coupler is off the data path: it polls lazily (kLazyWait) so that the
   // participants exchanging data keep the cores. Trace copies do not wait for
   // it either (MpiTraceCopies): they come in batches (tag kBatchTag), whose
   // frames are handed out one by one, in order, before anything later from
   // that participant (MPI matches one sender's messages in order across tags).
-  bool receive(Milliseconds timeout, int& participant, Frame& frame) override {
+  bool next_frame(Milliseconds timeout, int& participant, Frame& frame) {
     if (!batched_.empty()) {
       std::tie(participant, frame) = batched_.front();
       batched_.pop_front();
@@ -212,27 +245,15 @@ class MpiHub final : public HubTransport {
     try {
       frames = split_trace_batch(frame);
     } catch (const protocol::DecodeError& e) {
-      throw UserError(fmt::format("transport mpi: participant {} sent a malformed batch of trace copies: {}",
-                                  participant, e.what()));
+      throw MalformedMessage(participant, fmt::format("a malformed batch of trace copies: {}", e.what()));
     }
     for (Frame& f : frames) batched_.emplace_back(participant, std::move(f));
-    if (batched_.empty()) return receive(timeout, participant, frame);  // an empty batch: nothing to hand out
+    if (batched_.empty()) return next_frame(timeout, participant, frame);  // an empty batch: nothing to hand out
     std::tie(participant, frame) = batched_.front();
     batched_.pop_front();
     return true;
   }
 
-  void flush(Milliseconds timeout) override {
-    wait_until(
-        Clock::now() + timeout,
-        [&] {
-          pending_.progress();
-          return pending_.empty();
-        },
-        kLazyWait);
-  }
-
- private:
   // Polling while large trace copies come: no sleeps, sched_yield between polls.
   static constexpr WaitPolicy kEagerWait{std::chrono::microseconds(0), std::chrono::microseconds(5000),
                                         std::chrono::microseconds(5)};
@@ -245,6 +266,7 @@ class MpiHub final : public HubTransport {
   std::vector<MPI_Comm> peers_;
   MpiPendingSends pending_;
   std::size_t next_ = 0;
+  MessageAssembler assembler_ = MessageAssembler::keeping_frames(0);  // sized in the constructor
 };
 
 // A participant: an intercommunicator to the coupler, and the job's data
@@ -318,7 +340,7 @@ class MpiClient final : public ClientTransport {
       }
       protocol::checksum_in_header(header, payload);
       // Frames and requests reuse this object's buffers: no allocation per
-      // small exchange (a 1e3-double sync point is about 8 us of MPI).
+      // small exchange, whose MPI part is a few microseconds (docs/benchmarks.md, section "Why the transports are built as they are").
       inline_frames_.resize(std::max(inline_frames_.size(), consumers.size()));
       inline_requests_.clear();
       for (std::size_t i = 0; i < consumers.size(); ++i) {
@@ -358,18 +380,16 @@ class MpiClient final : public ClientTransport {
     std::vector<std::pair<std::uint64_t, std::size_t>> posted;  // (end offset, request) of each chunk, in order
     std::size_t oldest = 0;                                      // first of them not known to be done
     // While the receivers copy: a receiver hashes a payload this large on its
-    // HashWorker, and sleeping here leaves this core to that thread (RT at 1e7
-    // doubles 33 ms against 34-38 ms spinning, in alternate runs). Not with a
+    // HashWorker, and sleeping here leaves this core to that thread. Not with a
     // trace copy: the coupler takes it in 1 MiB chunks, and noticing each one
-    // late cost more (traced 1e6: 7.0-8.0 ms sleeping, 6.0-6.8 ms spinning).
+    // late costs more than the sleeps save (docs/benchmarks.md, section "Why the transports are built as they are").
     const WaitPolicy while_receivers_copy =
         total >= kBackgroundHashBytes && !copy_to_coupler ? kCopiedByReceiverWait : WaitPolicy{};
     for (std::uint64_t offset = 0; offset < total; offset += kChunkBytes) {
       // Hash at most kHashAhead beyond what the receivers have taken: they
       // then copy each chunk from cache soon after its hash, rather than from
       // memory while this process streams further ahead (two streams through
-      // memory at once slowed the copy: RT at 1e7 doubles 30-33 ms against
-      // 34-38 ms unthrottled, in alternate runs).
+      // memory at once slow the copy; docs/benchmarks.md, section "Why the transports are built as they are").
       Backoff backoff(while_receivers_copy);
       while (oldest < posted.size() && posted[oldest].first + kHashAhead <= offset) {
         int flag = 0;
@@ -481,9 +501,9 @@ class MpiClient final : public ClientTransport {
   }
 
   // Chunks of a payload to a peer: each is one rendezvous (the receiver pins
-  // and copies it), so fewer, larger ones than ZeroMQ's frames; 4 MiB measured
-  // best for 1e7 doubles (docs/benchmarks.md). The coupler's copies keep
-  // kChunkBytes, the block size of the pool it receives into.
+  // and copies it), so fewer, larger ones than ZeroMQ's frames; 4 MiB is the
+  // best size measured (docs/benchmarks.md, section "Why the transports are
+  // built as they are"). The coupler's copies keep kChunkBytes, the block size of the pool it receives into.
   static constexpr std::size_t kPeerChunkBytes = std::size_t{4} << 20;
   static constexpr std::size_t kHashAhead = 2 * kPeerChunkBytes;  // send_data: hashed but not yet taken
   static constexpr auto kShipAfterIdle = std::chrono::microseconds(50);
@@ -531,12 +551,26 @@ std::unique_ptr<ClientTransport> make_client(const ClientOptions& options) {
   return std::make_unique<MpiClient>(options);
 }
 
+std::shared_ptr<const TransportSettings> read_settings(TransportSection& keys) {
+  auto settings = std::make_shared<MpiSettings>();
+  if (auto v = keys.text_list("mpirun_args", "a list of mpirun arguments, e.g. [--oversubscribe]"))
+    settings->mpirun_args = *v;
+  return settings;
+}
+
 }  // namespace
 
+int launch_mpi(const LaunchRequest& request);  // mpi_launch.cpp
+
 TransportFactory mpi_transport_factory() {
-  return {"mpi", "MPI: one MPMD mpirun job, an intercommunicator between the coupler and each participant, "
-                 "participant-to-participant data over a duplicate of MPI_COMM_WORLD",
-          &make_hub, &make_client};
+  return {"mpi",
+          "MPI: one MPMD mpirun job, an intercommunicator between the coupler and each participant, "
+          "participant-to-participant data over a duplicate of MPI_COMM_WORLD",
+          &make_hub,
+          &make_client,
+          {"mpirun_args"},
+          &read_settings,
+          &launch_mpi};
 }
 
 }  // namespace pfc::transport

@@ -4,10 +4,9 @@
 // docs/architecture.md), who connect a DEALER to it. ipc:// on one host, tcp://
 // across hosts. Every frame is its own ZeroMQ message (ZeroMQ delivers a
 // multipart message only once all its parts arrived, so the receiver could not
-// check and place chunks while the rest is in flight; measured 5-8x slower).
+// check and place chunks while the rest is in flight; docs/benchmarks.md, section "Why the transports are built as they are").
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <malloc.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -21,8 +20,10 @@
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/codec.hpp"
 #include "pfc/transport/buffer_pool.hpp"
+#include "hub_frames.hpp"
 #include "pfc/transport/message_assembler.hpp"
 #include "pfc/transport/transport_registry.hpp"
+#include "pfc/transport/zmq_settings.hpp"
 
 namespace pfc::transport {
 namespace {
@@ -44,31 +45,12 @@ Frame frame_of(zmq::message_t&& message) {
   return Frame(std::shared_ptr<const void>(owner, data), data, size);
 }
 
-// libzmq allocates every frame it receives. With glibc's default settings
-// blocks of 1 MiB go back to the kernel when freed and are page-faulted in again
-// for the next frame (256 faults per MiB, 22 % of the CPU time of a traced run,
-// docs/benchmarks.md). So both ends keep that memory for reuse instead. Set
-// before the ZeroMQ context starts its I/O thread (whose arena follows the same
-// settings).
-//  * The coupler receives every trace copy: blocks below 64 MiB come from the
-//    heap and up to 512 MiB of free heap stay mapped (the trace queue holds up
-//    to 512 MiB).
-//  * A participant (the user's solver process, so less): blocks below 2 MiB
-//    (every frame: chunks of 1 MiB, headers with payloads up to 256 KiB) from
-//    the heap, up to 64 MiB of free heap kept. Without it the arenas of a
-//    participant that sends 80 kB messages to a peer and the coupler's copy
-//    were trimmed and faulted in again every window: a traced 1e4-double
-//    exchange took 800 us instead of 300 us after a run of smaller windows.
-struct KeepFrameMemory {
-  KeepFrameMemory(int mmap_threshold, int trim_threshold) {
-    ::mallopt(M_MMAP_THRESHOLD, mmap_threshold);
-    ::mallopt(M_TRIM_THRESHOLD, trim_threshold);
-  }
-};
-
 class ZmqHub final : public HubTransport {
  public:
-  explicit ZmqHub(const HubOptions& options) : context_(1), socket_(context_, zmq::socket_type::router) {
+  explicit ZmqHub(const HubOptions& options)
+      : context_(1),
+        socket_(context_, zmq::socket_type::router),
+        assembler_(MessageAssembler::keeping_frames(options.participants.size())) {
     for (std::size_t i = 0; i < options.participants.size(); ++i) {
       index_[options.participants[i]] = static_cast<int>(i);
       names_.push_back(options.participants[i]);
@@ -78,9 +60,10 @@ class ZmqHub final : public HubTransport {
     socket_.set(zmq::sockopt::rcvhwm, 0);
     socket_.set(zmq::sockopt::linger, 2000);
     std::string address;
-    if (options.config.zmq_protocol == "tcp") {
-      address = fmt::format("tcp://{}:{}", options.config.tcp_host,
-                            options.config.tcp_port ? std::to_string(options.config.tcp_port) : std::string("*"));
+    const ZmqSettings& settings = settings_of<ZmqSettings>(options.config);
+    if (settings.protocol == "tcp") {
+      address = fmt::format("tcp://{}:{}", settings.tcp_host,
+                            settings.tcp_port ? std::to_string(settings.tcp_port) : std::string("*"));
     } else {
       std::filesystem::create_directories(options.run_directory);
       address = "ipc://" + (std::filesystem::path(options.run_directory) / "coupler.ipc").string();
@@ -97,26 +80,32 @@ class ZmqHub final : public HubTransport {
   std::string endpoint() const override { return endpoint_; }
 
   // A participant that is gone (or not yet connected) cannot be sent to: the
-  // frame is dropped. Why it went, the coupler learns from what it sent last
-  // (an error, its bye), from the process watch or from its silence; throwing
-  // here instead ended `pfc run` with an uncaught "Host unreachable" when the
-  // coupler sent an advance to a participant whose error frame was still queued.
-  void send(int participant, const Frame& frame) override {
+  // message is dropped (and counted). Why it went, the coupler learns from what
+  // it sent last (an error, its bye), from the process watch or from its
+  // silence; throwing here instead ended `pfc run` with an uncaught "Host
+  // unreachable" when the coupler sent an advance to a participant whose error
+  // frame was still queued.
+  void send(int participant, const protocol::Header& header, const void* payload) override {
     const std::string& id = names_.at(participant);
-    try {
-      socket_.send(zmq::buffer(id), zmq::send_flags::sndmore);
-    } catch (const zmq::error_t& e) {
-      if (e.num() == EHOSTUNREACH) return;  // router_mandatory: no such peer now; nothing was queued
-      throw;
+    for (const Frame& frame : frames_of_message(header, payload)) {
+      try {
+        socket_.send(zmq::buffer(id), zmq::send_flags::sndmore);
+      } catch (const zmq::error_t& e) {
+        if (e.num() != EHOSTUNREACH) throw;
+        ++dropped_;  // router_mandatory: no such peer now; nothing was queued
+        return;
+      }
+      socket_.send(shared_message(frame), zmq::send_flags::none);
     }
-    socket_.send(shared_message(frame), zmq::send_flags::none);
   }
+
+  std::uint64_t messages_dropped() const override { return dropped_; }
 
   // Woken by each frame: the participants batch their acks (at most one batch
   // per ms while busy), and a trace copy's chunks are taken as they come (a
   // coupler polling every 0.5-1 ms would read a large copy one socket buffer
   // per sleep).
-  bool receive(Milliseconds timeout, int& participant, Frame& frame) override {
+  bool receive(Milliseconds timeout, int& participant, HubMessage& message) override {
     const auto deadline = Clock::now() + timeout;
     for (;;) {
       zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
@@ -136,21 +125,27 @@ class ZmqHub final : public HubTransport {
                      id.to_string());
         continue;
       }
-      participant = it->second;
-      frame = frame_of(std::move(body));
-      return true;
+      try {
+        if (assembler_.arrived(static_cast<std::size_t>(it->second), frame_of(std::move(body)), message)) {
+          participant = it->second;
+          return true;
+        }
+      } catch (const protocol::DecodeError& e) {
+        throw MalformedMessage(it->second, e.what());
+      }
     }
   }
 
   void flush(Milliseconds) override {}  // ZeroMQ's linger drains the queue at close
 
  private:
-  KeepFrameMemory keep_frame_memory_{64 << 20, 512 << 20};  // first: before the context
   zmq::context_t context_;
   zmq::socket_t socket_;
   std::map<std::string, int> index_;
   std::vector<std::string> names_;  // index -> routing id
   std::string endpoint_;
+  MessageAssembler assembler_;
+  std::uint64_t dropped_ = 0;
 };
 
 // Where this participant's inbox listens, next to the coupler's socket: the same
@@ -198,7 +193,6 @@ class ZmqClient final : public ClientTransport {
  public:
   explicit ZmqClient(const ClientOptions& options)
       : name_(options.participant),
-        keep_frame_memory_(2 << 20, 64 << 20),
         context_(1),
         coupler_(context_, zmq::socket_type::dealer),
         inbox_(context_, zmq::socket_type::router),
@@ -390,7 +384,6 @@ class ZmqClient final : public ClientTransport {
   }
 
   std::string name_;
-  KeepFrameMemory keep_frame_memory_;  // before the context
   zmq::context_t context_;
   zmq::socket_t coupler_;
   zmq::socket_t inbox_;
@@ -403,18 +396,34 @@ class ZmqClient final : public ClientTransport {
   std::string data_endpoint_;
 };
 
-std::unique_ptr<HubTransport> make_hub(const HubOptions& options) {
-  return std::make_unique<ZmqHub>(options);
-}
 std::unique_ptr<ClientTransport> make_client(const ClientOptions& options) {
   return std::make_unique<ZmqClient>(options);
 }
 
+std::shared_ptr<const TransportSettings> read_settings(TransportSection& keys) {
+  auto settings = std::make_shared<ZmqSettings>();
+  if (auto v = keys.choice("zmq_protocol", {"ipc", "tcp"}, "zmq protocol (ipc: one host, tcp: several hosts)"))
+    settings->protocol = *v;
+  if (auto v = keys.text("tcp_host", "a host name or IP address, e.g. 127.0.0.1")) settings->tcp_host = *v;
+  if (auto v = keys.integer("tcp_port", 0, 65535, "a TCP port, 0 (pick a free one) to 65535"))
+    settings->tcp_port = static_cast<int>(*v);
+  return settings;
+}
+
 }  // namespace
 
+int launch_zmq(const LaunchRequest& request);  // zmq_launch.cpp
+
+std::unique_ptr<HubTransport> make_zmq_hub(const HubOptions& options) { return std::make_unique<ZmqHub>(options); }
+
 TransportFactory zmq_transport_factory() {
-  return {"zmq", "ZeroMQ: ipc:// on one host, tcp:// across hosts; participants are child processes of `pfc run`",
-          &make_hub, &make_client};
+  return {"zmq",
+          "ZeroMQ: ipc:// on one host, tcp:// across hosts; participants are child processes of `pfc run`",
+          &make_zmq_hub,
+          &make_client,
+          {"zmq_protocol", "tcp_host", "tcp_port"},
+          &read_settings,
+          &launch_zmq};
 }
 
 }  // namespace pfc::transport

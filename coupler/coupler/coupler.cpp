@@ -22,12 +22,11 @@ namespace pfc::coupler {
 namespace {
 using protocol::Header;
 using protocol::MessageKind;
-using transport::Frame;
 using Clock = std::chrono::steady_clock;
 
 // Longest the coupler blocks in one receive, so liveness, silence and a stop
-// signal are checked at least this often (after mpirun's SIGTERM, SIGKILL
-// follows within a second: the trace must be flushed before).
+// signal are checked at least this often (a job launcher's SIGTERM may be
+// followed by SIGKILL within a second: the trace must be flushed before).
 constexpr auto kPollSlice = std::chrono::milliseconds(20);
 
 std::string text_of(const std::vector<std::byte>& bytes) {
@@ -113,17 +112,6 @@ struct Coupler::State {
   const std::atomic<int>* stop_signal = nullptr;
   std::size_t n = 0;
 
-  // A message being received from one participant: header seen, chunks pending.
-  // Data reaches the coupler only as the trace's copy (the consumers get it straight from the producer).
-  struct Incoming {
-    bool active = false;
-    Header header;
-    std::uint64_t remaining = 0;
-    std::unique_ptr<protocol::PayloadHasher> hasher;
-    std::vector<std::byte> control;  // payload of non-data messages (small)
-    std::vector<Frame> chunks;       // kept (shared, not copied) for the trace
-  };
-  std::vector<Incoming> incoming;
   std::vector<Clock::time_point> last_heard;
   std::vector<bool> said_hello, said_bye;
   std::vector<std::string> data_endpoints;              // from each hello, for the welcomes
@@ -140,7 +128,7 @@ struct Coupler::State {
   bool shutting_down = false;
 
   State(const CaseConfig& c, transport::HubTransport& h, trace::TraceRecorder* t, const LivenessCheck& a)
-      : config(c), hub(h), trace(t), alive(a), n(c.participants.size()), incoming(n), last_heard(n, Clock::now()),
+      : config(c), hub(h), trace(t), alive(a), n(c.participants.size()), last_heard(n, Clock::now()),
         said_hello(n, false), said_bye(n, false), data_endpoints(n), acked(n, -1), finished(n, -1) {
     summary.bytes_per_field.assign(c.fields.size(), 0);
   }
@@ -176,11 +164,7 @@ struct Coupler::State {
     h.sync_point = current;
     h.time = current_time;
     if (!text.empty()) protocol::describe_payload(h, protocol::ElementType::u8, {text.size()}, text.data());
-    std::byte head[protocol::kHeaderSize];
-    protocol::encode_header(h, head);
-    hub.send(p, Frame::copy_of(head, sizeof head));
-    for (std::size_t off = 0; off < text.size(); off += transport::kChunkBytes)
-      hub.send(p, Frame::copy_of(text.data() + off, std::min(transport::kChunkBytes, text.size() - off)));
+    hub.send(p, h, text.data());
     if (trace) trace->record(h, text.data());
     ++summary.messages;
   }
@@ -233,17 +217,24 @@ struct Coupler::State {
   void pump(Done done, int watch, std::chrono::milliseconds limit, const std::string& timeout_advice) {
     while (!done()) {
       int p = -1;
-      Frame frame;
-      if (hub.receive(kPollSlice, p, frame)) {
+      transport::HubMessage message;
+      bool got = false;
+      try {
+        got = hub.receive(kPollSlice, p, message);
+      } catch (const transport::MalformedMessage& e) {
+        fail(fmt::format("participant '{}' sent a malformed message {}: {}", name(static_cast<std::size_t>(e.participant())),
+                         where(), e.what()));
+      }
+      if (got) {
         PFC_ASSERT(p >= 0 && static_cast<std::size_t>(p) < n, "hub returned participant {} of {}", p, n);
         last_heard[p] = Clock::now();
-        on_frame(p, frame);
+        on_message(p, message);
         continue;
       }
       check_liveness();
       if (stop_signal && *stop_signal != 0)
-        fail(fmt::format("the coupler was stopped by signal {} {} while it was waiting for {} (under MPI, mpirun "
-                         "sends it when another process of the job ended; its message names it)",
+        fail(fmt::format("the coupler was stopped by signal {} {} while it was waiting for {} (a job launcher sends "
+                         "it when another process of the job ended; its messages name that process)",
                          stop_signal->load(), where(), waiting_for));
       const auto now = Clock::now();
       for (std::size_t q = 0; q < n; ++q) {
@@ -256,62 +247,55 @@ struct Coupler::State {
     }
   }
 
-  void on_frame(int p, const Frame& frame) {
-    Incoming& in = incoming[p];
-    if (in.active && in.remaining == 0) {  // a chunked payload is in: its checksum trailer
-      try {
-        protocol::take_trailer(in.header, protocol::decode_trailer(in.header, frame.data(), frame.size()));
-      } catch (const protocol::DecodeError& e) {
-        fail(fmt::format("participant '{}' sent a malformed message {}: {}", name(p), where(), e.what()));
-      }
-      complete(p);
-      return;
-    }
-    if (in.active) {
-      if (frame.size() > in.remaining)
-        fail(fmt::format("participant '{}' sent {} payload bytes more than its {} message announced {}", name(p),
-                         frame.size() - in.remaining, protocol::to_string(in.header.kind), where()));
-      if (trace && in.header.kind == MessageKind::data) in.chunks.push_back(frame);
-      in.hasher->update(frame.data(), frame.size());
-      if (in.header.kind != MessageKind::data)
-        in.control.insert(in.control.end(), frame.data(), frame.data() + frame.size());
-      in.remaining -= frame.size();
-      if (in.remaining == 0 && !(in.header.flags & protocol::kFlagChecksumTrailer)) complete(p);
-      return;
-    }
-    Header h;
-    try {
-      if (frame.size() < protocol::kHeaderSize)
-        throw protocol::DecodeError(fmt::format("a header frame of {} bytes, expected at least {}", frame.size(),
-                                                protocol::kHeaderSize));
-      h = protocol::decode_header(frame.data(), protocol::kHeaderSize);
-      if (frame.size() > protocol::kHeaderSize && frame.size() - protocol::kHeaderSize != h.payload_bytes)
-        throw protocol::DecodeError(fmt::format("a {} frame carries {} payload bytes, its header announced {}",
-                                                protocol::to_string(h.kind), frame.size() - protocol::kHeaderSize,
-                                                h.payload_bytes));
-    } catch (const protocol::DecodeError& e) {
-      fail(fmt::format("participant '{}' sent a malformed message {}: {}", name(p), where(), e.what()));
-    }
+  // A whole message from participant p (framing and checksum checked by the hub).
+  void on_message(int p, transport::HubMessage& message) {
+    const Header& h = message.header;
     if (h.kind != MessageKind::hello && h.sender != p)
       fail(fmt::format("participant '{}' sent a {} message claiming to be participant {} {}", name(p),
                        protocol::to_string(h.kind), h.sender, where()));
-    in = Incoming{};
-    in.active = true;
-    in.header = h;
-    in.remaining = h.payload_bytes;
-    in.hasher = std::make_unique<protocol::PayloadHasher>();
-    if (h.kind == MessageKind::data) begin_data(p, h);
-    if (frame.size() > protocol::kHeaderSize && (h.flags & protocol::kFlagChecksumTrailer))
-      fail(fmt::format("participant '{}' sent a {} frame with its payload that announces a checksum trailer {}",
-                       name(p), protocol::to_string(h.kind), where()));
-    if (frame.size() > protocol::kHeaderSize)  // header and payload in one frame: the payload is its rest
-      on_frame(p, Frame(frame.owner(), frame.data() + protocol::kHeaderSize, frame.size() - protocol::kHeaderSize));
-    else if (in.remaining == 0)
-      complete(p);
+    if (h.kind == MessageKind::data) {
+      check_data(p, h);
+      // Data reaches the coupler only as the trace's copy (the consumers get it
+      // straight from the producer): its frames are recorded as they came.
+      trace->record(h, std::move(message.payload));
+      ++summary.messages;
+      return;
+    }
+    const std::vector<std::byte> payload = message.payload_bytes();
+    if (trace) trace->record(h, payload.data());
+    ++summary.messages;
+    switch (h.kind) {
+      case MessageKind::hello: on_hello(p, text_of(payload)); break;
+      case MessageKind::ack:
+        if (h.sync_point != static_cast<std::uint64_t>(acked[p] + 1) ||
+            h.sync_point >= static_cast<std::uint64_t>(config.num_windows))
+          fail(fmt::format("participant '{}' acknowledged sync point {} after {} {}", name(p), h.sync_point, acked[p],
+                           where()));
+        count_acked_bytes(p, h, payload);
+        note_ack(static_cast<std::size_t>(p), h.sync_point);
+        break;
+      case MessageKind::heartbeat: break;
+      case MessageKind::error:
+        said_bye[p] = true;  // it has stopped: do not tell it again
+        fail(fmt::format("participant '{}' reported an error {}: {}", name(p),
+                         h.sync_point == protocol::kNoSyncPoint
+                             ? where()
+                             : fmt::format("at sync point {} (t = {:.6g} s)", h.sync_point, h.time),
+                         text_of(payload)));
+      case MessageKind::bye:
+        said_bye[p] = true;
+        if (!shutting_down)
+          fail(fmt::format("participant '{}' left the run {} before the end (t_end = {:.6g} s)", name(p), where(),
+                           config.end_time));
+        break;
+      default:
+        fail(fmt::format("participant '{}' sent a {} message, which only the coupler sends", name(p),
+                         protocol::to_string(h.kind)));
+    }
   }
 
-  // A data header (the trace's copy of a message sent to the consumers): check it against the schedule.
-  void begin_data(int p, const Header& h) {
+  // A data message (the trace's copy of a message sent to the consumers): check it against the schedule.
+  void check_data(int p, const Header& h) {
     if (h.field >= config.fields.size())
       fail(fmt::format("participant '{}' sent data of unknown field id {} {}", name(p), h.field, where()));
     const FieldConfig& field = config.fields[h.field];
@@ -339,54 +323,7 @@ struct Coupler::State {
       std::memcpy(&bytes, payload.data() + f * sizeof bytes, sizeof bytes);
       if (bytes <= 0) continue;
       summary.bytes_per_field[f] += static_cast<std::uint64_t>(bytes);
-      summary.bytes_forwarded += static_cast<std::uint64_t>(bytes) * config.fields[f].consumers.size();
-    }
-  }
-
-  void complete(int p) {
-    Incoming& in = incoming[p];
-    in.active = false;
-    const Header& h = in.header;
-    // Recorded whole, once complete: frames of different participants may interleave.
-    if (trace) {
-      if (h.kind == MessageKind::data) trace->record(h, std::move(in.chunks));
-      else trace->record(h, in.control.data());
-      in.chunks.clear();
-    }
-    try {
-      protocol::verify_payload_checksum(h, in.hasher->digest());
-    } catch (const protocol::DecodeError& e) {
-      fail(fmt::format("participant '{}': {} {}", name(p), e.what(), where()));
-    }
-    ++summary.messages;
-    switch (h.kind) {
-      case MessageKind::hello: on_hello(p, text_of(in.control)); break;
-      case MessageKind::data: break;
-      case MessageKind::ack:
-        if (h.sync_point != static_cast<std::uint64_t>(acked[p] + 1) ||
-            h.sync_point >= static_cast<std::uint64_t>(config.num_windows))
-          fail(fmt::format("participant '{}' acknowledged sync point {} after {} {}", name(p), h.sync_point, acked[p],
-                           where()));
-        count_acked_bytes(p, h, in.control);
-        note_ack(static_cast<std::size_t>(p), h.sync_point);
-        break;
-      case MessageKind::heartbeat: break;
-      case MessageKind::error:
-        said_bye[p] = true;  // it has stopped: do not tell it again
-        fail(fmt::format("participant '{}' reported an error {}: {}", name(p),
-                         h.sync_point == protocol::kNoSyncPoint
-                             ? where()
-                             : fmt::format("at sync point {} (t = {:.6g} s)", h.sync_point, h.time),
-                         text_of(in.control)));
-      case MessageKind::bye:
-        said_bye[p] = true;
-        if (!shutting_down)
-          fail(fmt::format("participant '{}' left the run {} before the end (t_end = {:.6g} s)", name(p), where(),
-                           config.end_time));
-        break;
-      default:
-        fail(fmt::format("participant '{}' sent a {} message, which only the coupler sends", name(p),
-                         protocol::to_string(h.kind)));
+      summary.bytes_exchanged += static_cast<std::uint64_t>(bytes) * config.fields[f].consumers.size();
     }
   }
 
@@ -494,7 +431,7 @@ RunSummary Coupler::run() {
       pr.time = sp.time + config_.window;
       pr.end_time = config_.end_time;
       pr.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
-      pr.bytes_forwarded = s.summary.bytes_forwarded;
+      pr.bytes_forwarded = s.summary.bytes_exchanged;
       progress_(pr);
     }
   }

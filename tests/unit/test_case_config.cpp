@@ -15,6 +15,8 @@
 
 #include "pfc/core/case_config.hpp"
 #include "pfc/core/user_error.hpp"
+#include "pfc/transport/mpi_settings.hpp"
+#include "pfc/transport/zmq_settings.hpp"
 
 namespace fs = std::filesystem;
 
@@ -22,6 +24,9 @@ namespace {
 
 using Vars = std::vector<std::pair<std::string, std::string>>;
 using ::testing::HasSubstr;
+using pfc::transport::MpiSettings;
+using pfc::transport::settings_of;
+using pfc::transport::ZmqSettings;
 
 // Two participants exchanging one field each way; every test edits a copy.
 // Line numbers matter to the tests that check positions (1-based):
@@ -131,7 +136,7 @@ TEST_F(CaseConfigLoad, LoadsTheDummyExchangeCase) {
   EXPECT_DOUBLE_EQ(c.end_time, 0.1);
   EXPECT_EQ(c.num_windows, 100);
   EXPECT_EQ(c.transport.type, "zmq");
-  EXPECT_EQ(c.transport.zmq_protocol, "ipc");
+  EXPECT_EQ(settings_of<ZmqSettings>(c.transport).protocol, "ipc");
   EXPECT_DOUBLE_EQ(c.transport.timeout, 20);
   EXPECT_DOUBLE_EQ(c.transport.connect_timeout, 30);
   EXPECT_EQ(c.scheme.type, "serial_staggered");
@@ -175,12 +180,13 @@ TEST_F(CaseConfigLoad, AppliesDefaults) {
   EXPECT_EQ(c.name, "my_case");  // the folder's name
   EXPECT_EQ(c.num_windows, 10);
   EXPECT_EQ(c.transport.type, "zmq");
-  EXPECT_EQ(c.transport.zmq_protocol, "ipc");
-  EXPECT_EQ(c.transport.tcp_host, "127.0.0.1");
-  EXPECT_EQ(c.transport.tcp_port, 0);
+  ASSERT_NE(c.transport.settings, nullptr) << "the selected transport read its keys (none given: its defaults)";
+  const auto& zmq = settings_of<ZmqSettings>(c.transport);
+  EXPECT_EQ(zmq.protocol, "ipc");
+  EXPECT_EQ(zmq.tcp_host, "127.0.0.1");
+  EXPECT_EQ(zmq.tcp_port, 0);
   EXPECT_DOUBLE_EQ(c.transport.timeout, 30);
   EXPECT_DOUBLE_EQ(c.transport.connect_timeout, 60);
-  EXPECT_TRUE(c.transport.mpirun_args.empty());
   EXPECT_EQ(c.scheme.type, "serial_staggered");
   EXPECT_EQ(c.scheme.order, (std::vector<std::string>{"fluid", "dem"}));  // file order
   EXPECT_FALSE(c.trace.enabled);
@@ -213,12 +219,10 @@ trace:
   const auto c = load(replaced(yaml, "    dt: 1.0e-5\n", "    dt: 1.0e-5\n    working_directory: run/dem\n"));
   EXPECT_EQ(c.name, "other");
   EXPECT_EQ(c.transport.type, "mpi");
-  EXPECT_EQ(c.transport.zmq_protocol, "tcp");
-  EXPECT_EQ(c.transport.tcp_host, "node1");
-  EXPECT_EQ(c.transport.tcp_port, 5555);
   EXPECT_DOUBLE_EQ(c.transport.timeout, 2.5);
   EXPECT_DOUBLE_EQ(c.transport.connect_timeout, 7);
-  EXPECT_EQ(c.transport.mpirun_args, (std::vector<std::string>{"--oversubscribe", "-np", "4"}));
+  // The selected transport's keys are kept; the others' are checked, not kept.
+  EXPECT_EQ(settings_of<MpiSettings>(c.transport).mpirun_args, (std::vector<std::string>{"--oversubscribe", "-np", "4"}));
   EXPECT_EQ(c.scheme.order, (std::vector<std::string>{"dem", "fluid"}));
   EXPECT_TRUE(c.trace.enabled);
   EXPECT_EQ(c.trace.file, (dir_ / "run" / "out.h5").string());
@@ -433,6 +437,33 @@ TEST_F(CaseConfigValues, TimeoutMustBePositive) {
   EXPECT_THAT(message, HasSubstr(at(19, 12) + "transport.timeout: -1 is not > 0; expected the longest silence of a "
                                               "participant in seconds, > 0"));
   EXPECT_THAT(message, HasSubstr(at(20, 20) + "transport.connect_timeout: 0 is not > 0; expected"));
+}
+
+TEST_F(CaseConfigLoad, TheZmqTransportReadsItsKeys) {
+  const auto c = load(std::string(kValidCase) + "transport:\n  zmq_protocol: tcp\n  tcp_host: node1\n  tcp_port: 5555\n");
+  const auto& zmq = settings_of<ZmqSettings>(c.transport);
+  EXPECT_EQ(zmq.protocol, "tcp");
+  EXPECT_EQ(zmq.tcp_host, "node1");
+  EXPECT_EQ(zmq.tcp_port, 5555);
+}
+
+TEST_F(CaseConfigValues, UnknownTransportKeyListsEveryTransportsKeys) {
+  const auto message = error_of(std::string(kValidCase) + "transport:\n  hosts: [a, b]\n");
+  EXPECT_THAT(message, HasSubstr(at(19, 3) + "transport.hosts: unknown key; known keys here: type, timeout, "
+                                             "connect_timeout, zmq_protocol, tcp_host, tcp_port, mpirun_args"));
+}
+
+TEST_F(CaseConfigValues, MisspelledKeyOfTheOtherTransportSuggestsIt) {
+  const auto message = error_of(std::string(kValidCase) + "transport:\n  type: mpi\n  mpirun_arg: [-v]\n");
+  EXPECT_THAT(message, HasSubstr(at(20, 3) + "transport.mpirun_arg: unknown key; did you mean 'mpirun_args'?"));
+}
+
+// A transport checks its keys even when another one is selected: switching the
+// type must not bring a hidden mistake to light later.
+TEST_F(CaseConfigValues, KeysOfATransportNotSelectedAreStillChecked) {
+  const auto message = error_of(std::string(kValidCase) + "transport:\n  type: zmq\n  mpirun_args: -v\n");
+  EXPECT_THAT(message, HasSubstr(at(20, 16) + "transport.mpirun_args: '-v' is not a list; expected a list of mpirun "
+                                              "arguments, e.g. [--oversubscribe]"));
 }
 
 TEST_F(CaseConfigValues, DtMustBePositive) {

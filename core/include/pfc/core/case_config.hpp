@@ -3,6 +3,7 @@
 // before anything starts (load_case). Every problem found is reported with the
 // file, line, key and what is expected, all at once, in one UserError.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,14 +23,17 @@ struct ParticipantConfig {
   std::vector<std::pair<std::string, std::string>> env;  // extra environment variables
 };
 
+namespace transport {
+struct TransportSettings;
+}
+
 struct TransportConfig {
-  std::string type = "zmq";         // registry name: "zmq" | "mpi"
-  std::string zmq_protocol = "ipc"; // "ipc" (one host) | "tcp" (several hosts)
-  std::string tcp_host = "127.0.0.1";
-  int tcp_port = 0;                 // 0: pick a free port
+  std::string type = "zmq";         // transport registry name (pfc/transport/transport_registry.hpp)
   double timeout = 30;              // [s] longest silence of a connected participant
   double connect_timeout = 60;      // [s] longest wait for every participant to say hello
-  std::vector<std::string> mpirun_args;  // extra arguments for mpirun (mpi only)
+  // The selected transport's own keys, read and checked by it
+  // (pfc/transport/transport_section.hpp); null: its defaults.
+  std::shared_ptr<const transport::TransportSettings> settings;
 };
 
 struct SchemeConfig {

@@ -7,10 +7,12 @@
 // by name (transport_registry.hpp).
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "pfc/protocol/codec.hpp"
 #include "pfc/protocol/header.hpp"
 #include "pfc/transport/frame.hpp"
 
@@ -18,22 +20,50 @@ namespace pfc::transport {
 
 using Milliseconds = std::chrono::milliseconds;
 
+// A whole message as the coupler's hub hands it out: the header, checked
+// (with a checksum trailer already taken into it), and the payload as the
+// frames it arrived in, shared rather than copied (the trace keeps them).
+// The header's sender is not checked here: the coupler does, because a hello
+// comes before its participant knows its own index.
+struct HubMessage {
+  protocol::Header header;
+  std::vector<Frame> payload;  // header.payload_bytes in all, in order
+  std::vector<std::byte> payload_bytes() const;  // in one piece (small control payloads)
+};
+
+// A participant sent frames that do not make a message of the protocol
+// (header, sizes, checksum trailer, checksum): `participant` names it.
+class MalformedMessage : public protocol::DecodeError {
+ public:
+  MalformedMessage(int participant, const std::string& what) : protocol::DecodeError(what), participant_(participant) {}
+  int participant() const { return participant_; }
+
+ private:
+  int participant_;
+};
+
 class HubTransport {
  public:
   virtual ~HubTransport() = default;
   // Where clients connect, e.g. "ipc:///tmp/pfc-1234/coupler.ipc" (given to them as PFC_ENDPOINT).
   virtual std::string endpoint() const = 0;
-  // Queues one frame for a participant (index in the case file); never blocks for long.
-  virtual void send(int participant, const Frame& frame) = 0;
-  // Waits at most `timeout` for the next frame from any participant.
-  // Returns false on timeout; otherwise sets `participant` and `frame`.
-  virtual bool receive(Milliseconds timeout, int& participant, Frame& frame) = 0;
-  // Waits at most `timeout` until every queued frame has left this process.
+  // Queues one message (header + header.payload_bytes of payload, whose
+  // checksum the header carries) for a participant (index in the case file);
+  // never blocks for long. The transport frames it.
+  virtual void send(int participant, const protocol::Header& header, const void* payload) = 0;
+  // Waits at most `timeout` for the next whole message from any participant.
+  // Returns false on timeout; otherwise sets `participant` and `message`.
+  // Throws MalformedMessage when a participant's frames are not a message.
+  virtual bool receive(Milliseconds timeout, int& participant, HubMessage& message) = 0;
+  // Waits at most `timeout` until every queued message has left this process.
   virtual void flush(Milliseconds timeout) = 0;
   // The run failed and the participants have been told: the transport bounds
   // the job's end (MPI: MPI_Finalize waits for every program of the job, and a
   // participant stuck in its solver never gets there).
   virtual void run_failed() {}
+  // Messages for a participant that was not connected (not yet, or no longer),
+  // dropped rather than queued (ZeroMQ); other transports never drop.
+  virtual std::uint64_t messages_dropped() const { return 0; }
 };
 
 // Where a received payload goes: given the (validated) header, returns a buffer of

@@ -1,12 +1,17 @@
 #pragma once
 // Transports selected by name from the case file (transport.type), as
-// OpenFOAM's run-time selection does. Built-ins: "zmq", "mpi".
+// OpenFOAM's run-time selection does. Built-ins: "zmq", "mpi". A transport is
+// its own set of files in core/transport/ (its hub and client, its launch, the
+// reading of its keys) and one line in transport_registry.cpp: nothing else in
+// pfc names it.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "pfc/core/case_config.hpp"
+#include "pfc/transport/launch.hpp"
 #include "pfc/transport/transport.hpp"
+#include "pfc/transport/transport_section.hpp"
 
 namespace pfc::transport {
 
@@ -21,11 +26,6 @@ struct HubOptions {
   std::string case_file;  // named in errors the transport itself reports (MPI start-up)
 };
 
-// Environment variables `pfc run` sets for the programs of an MPMD job (the
-// bounds on its start and end: core/transport/mpi_job_watch.hpp).
-inline constexpr const char* kMpiStartedDirVariable = "PFC_MPI_STARTED_DIR";        // folder of start markers
-inline constexpr const char* kMpiCouplerFailedVariable = "PFC_MPI_COUPLER_FAILED";  // created when the run failed
-
 struct ClientOptions {
   std::string participant;  // name
   std::string endpoint;     // from the hub (PFC_ENDPOINT); unused by mpi
@@ -36,6 +36,12 @@ struct TransportFactory {
   std::string description;
   std::unique_ptr<HubTransport> (*make_hub)(const HubOptions&);
   std::unique_ptr<ClientTransport> (*make_client)(const ClientOptions&);
+  // Its own keys in the case file's transport mapping, read and checked by
+  // read_settings (transport_section.hpp) when the case file is loaded.
+  std::vector<std::string> keys;
+  std::shared_ptr<const TransportSettings> (*read_settings)(TransportSection&);
+  // Starts a run for `pfc run` (launch.hpp); returns the exit code.
+  int (*launch)(const LaunchRequest&);
 };
 
 // Throws pfc::UserError listing the known names when `name` is unknown.

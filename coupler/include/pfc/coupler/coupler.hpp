@@ -40,7 +40,9 @@ struct RunSummary {
   std::uint64_t windows = 0;
   double wall_seconds = 0;
   std::uint64_t messages = 0;
-  std::uint64_t bytes_forwarded = 0;
+  // Field payload bytes that went from producers to consumers (each consumer
+  // counted), as the producers' acks report them; none passes the coupler.
+  std::uint64_t bytes_exchanged = 0;
   std::vector<std::uint64_t> bytes_per_field;  // by field id
 };
 
@@ -53,8 +55,9 @@ class Coupler {
   RunSummary run();
   // A signal number set asynchronously (a SIGTERM handler) to stop the run: the
   // coupler records what has arrived, flushes the trace and fails naming the
-  // signal. Under MPI, mpirun sends SIGTERM to the coupler when another process
-  // of the job ended, and SIGKILL only after a grace period.
+  // signal. A job launcher (the MPI transport's, for one) sends SIGTERM to the
+  // coupler when another process of the job ended, and SIGKILL only after a
+  // grace period.
   void stop_on(const std::atomic<int>* signal) { stop_signal_ = signal; }
 
  private:

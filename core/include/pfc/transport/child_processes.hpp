@@ -1,5 +1,5 @@
 #pragma once
-// The participants of a ZeroMQ run are child processes of `pfc run`: started
+// Participants as child processes of `pfc run` (the ZeroMQ launch): started
 // with their environment (PFC_*), working folder and log file, watched for an
 // early death, and stopped when the run ends or fails.
 #include <sys/types.h>
@@ -10,7 +10,7 @@
 
 #include "pfc/core/case_config.hpp"
 
-namespace pfc::coupler {
+namespace pfc::transport {
 
 class ChildProcesses {
  public:
@@ -45,4 +45,4 @@ class ChildProcesses {
   std::vector<Child> children_;
 };
 
-}  // namespace pfc::coupler
+}  // namespace pfc::transport

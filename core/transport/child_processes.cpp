@@ -1,4 +1,4 @@
-#include "pfc/coupler/child_processes.hpp"
+#include "pfc/transport/child_processes.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -15,7 +15,7 @@
 
 #include "pfc/core/user_error.hpp"
 
-namespace pfc::coupler {
+namespace pfc::transport {
 
 ChildProcesses::~ChildProcesses() { stop_all(0.5); }
 
@@ -102,4 +102,4 @@ void ChildProcesses::stop_all(double grace_seconds) {
   wait_for(2.0);
 }
 
-}  // namespace pfc::coupler
+}  // namespace pfc::transport
