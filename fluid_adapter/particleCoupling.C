@@ -7,9 +7,13 @@
 
 #include "pfc/core/user_error.hpp"
 #include "pfc/models/drag_law.hpp"
+#include "pfc/protocol/fields.hpp"
 
 namespace pfc::fluid {
 namespace {
+using protocol::fields::ParticleDragImplicit;
+using protocol::fields::ParticleForces;
+using protocol::fields::ParticleState;
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 constexpr double kPi = 3.14159265358979323846;
@@ -52,11 +56,11 @@ void ParticleCoupling::set_particles(const double* state, std::size_t n) {
   particles_.v.resize(n);
   particles_.r.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double* row = state + 8 * i;
-    particles_.tag[i] = row[0];
-    particles_.x[i] = Foam::vector(row[1], row[2], row[3]);
-    particles_.v[i] = Foam::vector(row[4], row[5], row[6]);
-    particles_.r[i] = row[7];
+    const double* row = state + ParticleState::width * i;
+    particles_.tag[i] = row[ParticleState::tag];
+    particles_.x[i] = Foam::vector(row[ParticleState::x], row[ParticleState::y], row[ParticleState::z]);
+    particles_.v[i] = Foam::vector(row[ParticleState::vx], row[ParticleState::vy], row[ParticleState::vz]);
+    particles_.r[i] = row[ParticleState::radius];
   }
 }
 
@@ -257,8 +261,8 @@ void ParticleCoupling::compute_forces(const Foam::volVectorField& U, const Foam:
   Foam::tmp<Foam::volTensorField> gradGradp;
   if (linear_interpolation_) gradGradp = Foam::fvc::grad(gradp);
   const auto& centres = mesh_.C();
-  forces.assign(3 * n, 0.0);
-  if (implicit) implicit->assign(4 * n, 0.0);
+  forces.assign(ParticleForces::width * n, 0.0);
+  if (implicit) implicit->assign(ParticleDragImplicit::width * n, 0.0);
   Foam::vector drag_sum = Foam::Zero;
   double magnitude_sum = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -280,10 +284,12 @@ void ParticleCoupling::compute_forces(const Foam::volVectorField& U, const Foam:
     drag_sum += drag;
     magnitude_sum += Foam::mag(drag);
     const Foam::vector f = implicit ? pressure : drag + pressure;
-    for (int d = 0; d < 3; ++d) forces[3 * i + d] = f[d];
+    double* force = forces.data() + ParticleForces::width * i;
+    for (int d = 0; d < 3; ++d) force[ParticleForces::fx + d] = f[d];
     if (implicit) {
-      (*implicit)[4 * i] = ksl_[i];
-      for (int d = 0; d < 3; ++d) (*implicit)[4 * i + 1 + d] = u[d];
+      double* row = implicit->data() + ParticleDragImplicit::width * i;
+      row[ParticleDragImplicit::ksl] = ksl_[i];
+      for (int d = 0; d < 3; ++d) row[ParticleDragImplicit::ufx + d] = u[d];
     }
   }
   // The momentum the fluid received: minus the integral of S_p = rho (Kcell U - KvCell).

@@ -48,7 +48,7 @@ class ParticleCoupling {
   ParticleCoupling(const Foam::fvMesh& mesh, const Foam::dictionary& properties, double rho_f, double nu_f);
   ~ParticleCoupling();
 
-  // Reads a particle_state array [N, 8] (tag, x, y, z, vx, vy, vz, radius).
+  // Reads a particle_state array [N, 8] (its columns: pfc/protocol/fields.hpp).
   void set_particles(const double* state, std::size_t n);
   const ParticleSet& particles() const { return particles_; }
 

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "pfc/core/user_error.hpp"
+#include "pfc/protocol/fields.hpp"
 
 namespace pfc::replay {
 
@@ -62,9 +63,12 @@ bool ReceivedComparison::compare(const RecordedRun& run, const std::string& fiel
                       protocol::to_string(rec.header.element_type), rec.header.element_count());
     } else {
       const std::uint64_t cols = got.rank >= 2 ? got.shape[got.rank - 1] : 1;
+      // The column by its name in protocols/fields.md, for a field of that table.
+      const protocol::fields::FieldSpec* spec = protocol::fields::find(field.c_str());
+      const char* column = spec && spec->width == cols ? protocol::fields::column_name(*spec, worst % cols) : nullptr;
       d.first_difference = fmt::format(
-          "{} of window {} differs from the trace by up to {:.6g}, first largest at row {} column {}", field,
-          got.sync_point, max_diff, worst / cols, worst % cols);
+          "{} of window {} differs from the trace by up to {:.6g}, first largest at row {} column {}{}", field,
+          got.sync_point, max_diff, worst / cols, worst % cols, column ? fmt::format(" ({})", column) : std::string());
     }
   }
   if (max_diff > d.max_abs_difference || (std::isnan(max_diff) && !std::isnan(d.max_abs_difference))) {
