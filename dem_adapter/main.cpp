@@ -20,7 +20,9 @@
 #include "liggghts_session.hpp"
 #include "pfc/client/participant.hpp"
 #include "pfc/core/case_config.hpp"
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
+#include "pfc/protocol/fields.hpp"
 #include "script_check.hpp"
 #include "window_timings.hpp"
 
@@ -31,16 +33,15 @@ using pfc::dem::Coupling;
 using pfc::dem::Liggghts;
 using pfc::dem::TagArray;
 using pfc::dem::WindowTimings;
+using pfc::protocol::fields::ParticleDragImplicit;
+using pfc::protocol::fields::ParticleForces;
+using pfc::protocol::fields::ParticleRemovals;
+using pfc::protocol::fields::ParticleState;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
 constexpr const char* kRole = "dem";
-constexpr const char* kState = "particle_state";
-constexpr const char* kForces = "particle_forces";
-constexpr const char* kImplicit = "particle_drag_implicit";
-constexpr const char* kRemovals = "particle_removals";
-constexpr int kStateColumns = 8;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -52,11 +53,11 @@ struct ExitReport {
   std::vector<std::string> offers, needs;
   std::string log_file, screen_file;
   std::string activity;  // what LIGGGHTS is doing, for the message
-  bool coupler_stopped = false;  // the coupler ended the run: nothing to report back
 };
-// LIGGGHTS is at work: an exit now is its error stop. A plain global, readable
+// LIGGGHTS is at work: an exit now is its error stop. Plain globals, readable
 // from the MPI hooks at any time, even while statics are destroyed.
 bool g_liggghts_running = false;
+bool g_liggghts_error_stop = false;  // it stopped with an error: reported, the exit code is ours
 ExitReport& exit_report() {
   static ExitReport r;
   return r;
@@ -107,7 +108,7 @@ void report_failure(const std::string& message) {
       if (mpi_transport) mpi_session().init();
       r.participant = std::make_unique<Participant>(kRole, r.offers, r.needs, *r.connect);
     }
-    if (r.participant && !r.coupler_stopped) r.participant->fail(message);
+    if (r.participant) r.participant->fail(message);  // sends nothing if the coupler stopped the run
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pfc-liggghts: could not report this to the coupler: %s\n", e.what());
   }
@@ -119,6 +120,7 @@ void report_failure(const std::string& message) {
 void report_liggghts_stop() {
   if (!g_liggghts_running) return;
   g_liggghts_running = false;
+  g_liggghts_error_stop = true;
   ExitReport& r = exit_report();
   const std::string error = pfc::dem::error_report(r.screen_file, r.log_file);
   std::error_code ec;
@@ -128,7 +130,17 @@ void report_liggghts_stop() {
                              error.empty() ? std::string("(it wrote no ERROR line)") : error, files));
 }
 
-void on_exit() { report_liggghts_stop(); }
+// LIGGGHTS' Error::all ends the process with exit(1) (after MPI_Finalize). Its
+// errors are the script's or the simulation's, so pfc-liggghts exits with the
+// user-error code instead, as for its own checks (exit_codes.hpp); _Exit,
+// because exit() is already under way.
+void on_exit() {
+  report_liggghts_stop();
+  if (g_liggghts_error_stop) {
+    std::fflush(nullptr);
+    std::_Exit(pfc::exit_code::kUserError);
+  }
+}
 
 // The DEM substeps per window from the case file, for the lines the script check
 // suggests; 0 when unknown.
@@ -141,15 +153,6 @@ int substeps_from_case(const std::optional<pfc::client::ConnectOptions>& connect
   } catch (const std::exception&) {
   }
   return 0;
-}
-
-const char* column_name(int width, int column) {
-  static const char* state[] = {"tag", "x", "y", "z", "vx", "vy", "vz", "radius"};
-  static const char* vec[] = {"fx", "fy", "fz"};
-  static const char* drag[] = {"Ksl", "ufx", "ufy", "ufz"};
-  if (width == kStateColumns) return state[column];
-  if (width == 3) return vec[column];
-  return drag[column];
 }
 
 const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
@@ -206,12 +209,7 @@ class DemAdapter {
       // the timings file: LIGGGHTS, our own work, the client calls.
       WindowTimings t;
       const auto wait_started = Clock::now();
-      try {
-        if (!p_.next_window(w)) break;
-      } catch (const UserError&) {
-        exit_report().coupler_stopped = true;  // the coupler stopped the run (its message says why)
-        throw;
-      }
+      if (!p_.next_window(w)) break;
       t.started = Clock::now();
       t.seconds_client_wait = std::chrono::duration<double>(t.started - wait_started).count();
       t.window = w.index;
@@ -225,8 +223,8 @@ class DemAdapter {
       gather_state(w);
       t.seconds_adapter += seconds_since(t0);
       t0 = Clock::now();
-      p_.write(kState, pfc::protocol::ElementType::f64,
-               {sent_tags_.size(), static_cast<std::uint64_t>(kStateColumns)}, state_.data());
+      p_.write(ParticleState::name, pfc::protocol::ElementType::f64, {sent_tags_.size(), ParticleState::width},
+               state_.data());
       p_.finish_window();
       t.finished = Clock::now();
       t.seconds_client_send += std::chrono::duration<double>(t.finished - t0).count();
@@ -247,8 +245,10 @@ class DemAdapter {
 
   // Checks shape and values of a per-particle array the fluid sent for the rows
   // of the last particle_state; returns its values.
-  const double* checked_rows(const pfc::client::FieldView& view, const char* field, int width,
-                             const pfc::client::Window& w) const {
+  template <class Field>
+  const double* checked_rows(const pfc::client::FieldView& view, const pfc::client::Window& w) const {
+    const char* field = Field::name;
+    constexpr std::size_t width = Field::width;
     const auto& h = *view.header;
     const std::uint64_t n = sent_tags_.size();
     if (h.element_type != pfc::protocol::ElementType::f64 || h.rank != 2 || h.shape[0] != n ||
@@ -263,13 +263,13 @@ class DemAdapter {
     }
     const double* v = view.f64();
     for (std::uint64_t i = 0; i < n; ++i)
-      for (int c = 0; c < width; ++c)
+      for (std::size_t c = 0; c < width; ++c)
         if (!std::isfinite(v[i * width + c]))
           throw UserError(fmt::format(
               "participant '{}': field {} received at sync point {} (t = {:.9g} s, produced in window {}) holds {} "
               "in {} of particle tag {} (row {} of {}); the fluid's value is invalid: check the fluid participant "
               "and its log",
-              p_.name(), field, w.index, w.time, h.sync_point, kind_of(v[i * width + c]), column_name(width, c),
+              p_.name(), field, w.index, w.time, h.sync_point, kind_of(v[i * width + c]), Field::columns[c],
               sent_tags_[i], i, n));
     return v;
   }
@@ -277,8 +277,8 @@ class DemAdapter {
   // Sets a LIGGGHTS per-particle property from the rows received, by the tag
   // each row had in the last particle_state. Rows of particles deleted since are
   // dropped; particles inserted since get 0 until the fluid has seen them.
-  void scatter_by_tag(const double* values, int stride, int first_column, const char* name, const char* type,
-                      TagArray& a) {
+  void scatter_by_tag(const double* values, std::size_t stride, std::size_t first_column, const char* name,
+                      const char* type, TagArray& a) {
     const int max_tag = lmp_.max_tag();
     a.resize(max_tag);
     for (std::size_t i = 0; i < sent_tags_.size(); ++i) {
@@ -292,25 +292,25 @@ class DemAdapter {
   void apply_received(const pfc::client::Window& w) {
     // The data of one window is applied once: an older message still in the
     // inbox belongs to an older particle_state.
-    if (p_.has(kForces)) {
-      const auto view = p_.read(kForces);
+    if (p_.has(ParticleForces::name)) {
+      const auto view = p_.read(ParticleForces::name);
       if (view.header->sync_point != applied_forces_) {
-        const double* f = checked_rows(view, kForces, 3, w);
-        scatter_by_tag(f, 3, 0, "dragforce", "vector-atom", force_);
+        const double* f = checked_rows<ParticleForces>(view, w);
+        scatter_by_tag(f, ParticleForces::width, ParticleForces::fx, "dragforce", "vector-atom", force_);
         applied_forces_ = view.header->sync_point;
       }
     }
-    if (implicit() && p_.has(kImplicit)) {
-      const auto view = p_.read(kImplicit);
+    if (implicit() && p_.has(ParticleDragImplicit::name)) {
+      const auto view = p_.read(ParticleDragImplicit::name);
       if (view.header->sync_point != applied_implicit_) {
-        const double* d = checked_rows(view, kImplicit, 4, w);
-        scatter_by_tag(d, 4, 0, "Ksl", "scalar-atom", ksl_);
-        scatter_by_tag(d, 4, 1, "uf", "vector-atom", uf_);
+        const double* d = checked_rows<ParticleDragImplicit>(view, w);
+        scatter_by_tag(d, ParticleDragImplicit::width, ParticleDragImplicit::ksl, "Ksl", "scalar-atom", ksl_);
+        scatter_by_tag(d, ParticleDragImplicit::width, ParticleDragImplicit::ufx, "uf", "vector-atom", uf_);
         applied_implicit_ = view.header->sync_point;
       }
     }
-    if (remove_outside_ && p_.has(kRemovals)) {
-      const auto view = p_.read(kRemovals);
+    if (remove_outside_ && p_.has(ParticleRemovals::name)) {
+      const auto view = p_.read(ParticleRemovals::name);
       if (view.header->sync_point != applied_removals_) {
         remove_particles(view, w);
         applied_removals_ = view.header->sync_point;
@@ -325,7 +325,7 @@ class DemAdapter {
     if (h.element_type != pfc::protocol::ElementType::f64 || h.rank != 1)
       throw UserError(fmt::format("participant '{}': field {} received at sync point {} is not f64 [M] (particle "
                                   "tags, protocols/fields.md)",
-                                  p_.name(), kRemovals, w.index));
+                                  p_.name(), ParticleRemovals::name, w.index));
     std::vector<int> tags;
     const int max_tag = lmp_.max_tag();
     for (std::uint64_t i = 0; i < h.shape[0]; ++i) {
@@ -333,7 +333,7 @@ class DemAdapter {
       if (!(std::isfinite(t) && t >= 1 && t == std::floor(t)))
         throw UserError(fmt::format("participant '{}': field {} received at sync point {} holds {} in row {}, not a "
                                     "particle tag",
-                                    p_.name(), kRemovals, w.index, t, i));
+                                    p_.name(), ParticleRemovals::name, w.index, t, i));
       if (t <= max_tag) tags.push_back(static_cast<int>(t));
     }
     if (tags.empty()) return;
@@ -385,16 +385,24 @@ class DemAdapter {
       if (r == 0.0) continue;
       const double* x = x_.row(tag);
       const double* v = v_.row(tag);
-      const double row[kStateColumns] = {static_cast<double>(tag), x[0], x[1], x[2], v[0], v[1], v[2], r};
-      for (int c = 1; c < kStateColumns; ++c)
+      double row[ParticleState::width];
+      row[ParticleState::tag] = static_cast<double>(tag);
+      row[ParticleState::x] = x[0];
+      row[ParticleState::y] = x[1];
+      row[ParticleState::z] = x[2];
+      row[ParticleState::vx] = v[0];
+      row[ParticleState::vy] = v[1];
+      row[ParticleState::vz] = v[2];
+      row[ParticleState::radius] = r;
+      for (std::size_t c = ParticleState::x; c < ParticleState::width; ++c)
         if (!std::isfinite(row[c]))
           throw UserError(fmt::format(
               "participant '{}': particle_state to send at sync point {} (t = {:.9g} s) holds {} in {} of particle "
               "tag {} (x, y, z = {:.6g}, {:.6g}, {:.6g}; v = {:.6g}, {:.6g}, {:.6g}); LIGGGHTS diverged: check the "
               "DEM timestep {:.6g} s against the contact stiffness, and the forces the fluid sent",
-              p_.name(), w.index, w.time, kind_of(row[c]), column_name(kStateColumns, c), tag, x[0], x[1], x[2],
+              p_.name(), w.index, w.time, kind_of(row[c]), ParticleState::columns[c], tag, x[0], x[1], x[2],
               v[0], v[1], v[2], lmp_.timestep()));
-      state_.insert(state_.end(), row, row + kStateColumns);
+      state_.insert(state_.end(), row, row + ParticleState::width);
       sent_tags_.push_back(tag);
     }
     if (sent_tags_.size() != before || windows_ == 0) {
@@ -426,9 +434,13 @@ class DemAdapter {
 
 }  // namespace
 
-// LIGGGHTS stops on an error with MPI_Finalize + exit(1) (Error::all) or with
-// MPI_Abort (Error::one, which runs no exit handlers). These definitions (MPI's
-// profiling interface) report the error first, while MPI still works.
+// MPI_Finalize and MPI_Abort of this program, replacing MPI's through its
+// profiling interface (docs/dem-adapter.md, "MPI_Finalize and MPI_Abort in
+// pfc-liggghts"). LIGGGHTS stops on an error with MPI_Finalize + exit(1)
+// (Error::all) or with MPI_Abort (Error::one, which runs no exit handlers):
+// while LIGGGHTS is at work, these report the error to the coupler first,
+// while MPI still works. Outside its work they are MPI's own. Defined here, in
+// the program, so that they apply to pfc-liggghts alone.
 extern "C" int MPI_Finalize() {
   report_liggghts_stop();
   return PMPI_Finalize();
@@ -436,7 +448,7 @@ extern "C" int MPI_Finalize() {
 
 extern "C" int MPI_Abort(MPI_Comm comm, int errorcode) {
   report_liggghts_stop();
-  return PMPI_Abort(comm, errorcode);
+  return PMPI_Abort(comm, g_liggghts_error_stop ? pfc::exit_code::kUserError : errorcode);
 }
 
 int main(int argc, char** argv) {
@@ -469,17 +481,21 @@ int main(int argc, char** argv) {
                "participant's needs and the fluid's offers in the case file");
   app.add_flag("--check", check_only,
                "only check the script and run it up to the first coupling window, without connecting to a coupler");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pfc::exit_code::of_command_line(app, e);
+  }
   const Coupling coupling = coupling_name == "implicit" ? Coupling::implicit_drag : Coupling::explicit_forces;
 
   // Created before the exit handler is registered, so destroyed after it ran.
   MpiSession& mpi = mpi_session();
   ExitReport& report = exit_report();
   std::atexit(on_exit);
-  report.offers = {kState};
-  report.needs = {kForces};
-  if (coupling == Coupling::implicit_drag) report.needs.push_back(kImplicit);
-  if (remove_outside) report.needs.push_back(kRemovals);
+  report.offers = {ParticleState::name};
+  report.needs = {ParticleForces::name};
+  if (coupling == Coupling::implicit_drag) report.needs.push_back(ParticleDragImplicit::name);
+  if (remove_outside) report.needs.push_back(ParticleRemovals::name);
   report.log_file = log_file;
   report.screen_file = screen;
   try {
@@ -502,7 +518,7 @@ int main(int argc, char** argv) {
       std::printf("pfc-liggghts: %s is ready for coupling (%s): DEM timestep %.9g s, %lld particles (max tag %d)\n",
                   script.c_str(), coupling_name.c_str(), lmp.timestep(), lmp.natoms(), lmp.max_tag());
       g_liggghts_running = false;
-      return 0;
+      return pfc::exit_code::kSuccess;
     }
 
     // 3. Connect, check the timestep against the window, couple.
@@ -514,14 +530,22 @@ int main(int argc, char** argv) {
     adapter.run();
     g_liggghts_running = false;
     report.participant.reset();
-    return 0;
+    return pfc::exit_code::kSuccess;
+  } catch (const pfc::client::RunStopped& e) {
+    // The coupler ended the run and says why in its output: nothing to report back.
+    g_liggghts_running = false;
+    std::fprintf(stderr, "pfc-liggghts: %s\n", e.what());
+    report.participant.reset();
+    return pfc::exit_code::kRunStopped;
   } catch (const UserError& e) {
     g_liggghts_running = false;
     report_failure(e.what());
-    return 2;
+    return pfc::exit_code::kUserError;
   } catch (const std::exception& e) {
+    // A bug, or a malformed message (pfc::client::MalformedMessage, already
+    // reported: fail() sends once).
     g_liggghts_running = false;
     report_failure(fmt::format("internal error (a bug of pfc-liggghts; please report it): {}", e.what()));
-    return 3;
+    return pfc::exit_code::kInternalError;
   }
 }

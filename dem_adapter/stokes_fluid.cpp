@@ -17,10 +17,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <vector>
 
 #include "pfc/client/participant.hpp"
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
+#include "pfc/protocol/fields.hpp"
+
+using pfc::protocol::fields::ParticleDragImplicit;
+using pfc::protocol::fields::ParticleForces;
+using pfc::protocol::fields::ParticleState;
 
 int main(int argc, char** argv) {
   CLI::App app{"pfc-stokes-fluid: test participant (fluid role): Stokes drag and buoyancy in a fluid at rest"};
@@ -39,13 +46,20 @@ int main(int argc, char** argv) {
   app.add_option("--bad-value-at-window", bad_at, "test: send --bad-value as fz of the first particle in window K");
   app.add_option("--bad-value", bad_value, "test: the value sent by --bad-value-at-window (default nan)");
   app.add_option("--log-every", log_every, "log the particle count every K windows (0: never)");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pfc::exit_code::of_command_line(app, e);
+  }
   const bool implicit = coupling == "implicit";
 
+  std::unique_ptr<pfc::client::Participant> participant;
   try {
-    std::vector<std::string> offers{"particle_forces"};
-    if (implicit) offers.push_back("particle_drag_implicit");
-    pfc::client::Participant p("fluid", offers, {"particle_state"});
+    std::vector<std::string> offers{ParticleForces::name};
+    if (implicit) offers.push_back(ParticleDragImplicit::name);
+    participant = std::make_unique<pfc::client::Participant>("fluid", offers,
+                                                             std::vector<std::string>{ParticleState::name});
+    pfc::client::Participant& p = *participant;
     const std::string& me = p.name();
     std::printf("pfc-stokes-fluid '%s': rho = %g kg/m^3, mu = %g Pa s, g = (%g, %g, %g) m/s^2, %s coupling\n",
                 me.c_str(), rho, mu, gravity[0], gravity[1], gravity[2], coupling.c_str());
@@ -54,41 +68,45 @@ int main(int argc, char** argv) {
     while (p.next_window(w)) {
       std::uint64_t n = 0;
       const double* s = nullptr;
-      if (p.has("particle_state")) {
-        const auto view = p.read("particle_state");
+      if (p.has(ParticleState::name)) {
+        const auto view = p.read(ParticleState::name);
         const auto& h = *view.header;
-        if (h.rank != 2 || h.shape[1] != 8 || h.element_type != pfc::protocol::ElementType::f64) {
-          p.fail(fmt::format("participant '{}': particle_state at sync point {} is not f64 [N, 8]", me, w.index));
-          return 3;
-        }
+        if (h.rank != 2 || h.shape[1] != ParticleState::width || h.element_type != pfc::protocol::ElementType::f64)
+          throw pfc::UserError(fmt::format("participant '{}': particle_state at sync point {} is not f64 [N, {}]", me,
+                                           w.index, static_cast<std::size_t>(ParticleState::width)));
         n = h.shape[0];
         s = view.f64();
       }
-      forces.assign(n * 3, 0.0);
-      drag.assign(n * 4, 0.0);
+      forces.assign(n * ParticleForces::width, 0.0);
+      drag.assign(n * ParticleDragImplicit::width, 0.0);
       for (std::uint64_t i = 0; i < n; ++i) {
-        const double* row = s + i * 8;  // tag, x, y, z, vx, vy, vz, radius
-        const double d = 2 * row[7];
+        const double* row = s + i * ParticleState::width;
+        double* force = forces.data() + i * ParticleForces::width;
+        double* implicit_drag = drag.data() + i * ParticleDragImplicit::width;
+        const double d = 2 * row[ParticleState::radius];
         const double volume = M_PI * d * d * d / 6;
         const double ksl = 3 * M_PI * mu * d;
         for (int c = 0; c < 3; ++c) {
           const double buoyancy = -rho * volume * gravity[c];
           if (implicit) {
-            forces[i * 3 + c] = buoyancy;
-            drag[i * 4 + 1 + c] = velocity[c];
+            force[ParticleForces::fx + c] = buoyancy;
+            implicit_drag[ParticleDragImplicit::ufx + c] = velocity[c];
           } else {
-            forces[i * 3 + c] = ksl * (velocity[c] - row[4 + c]) + buoyancy;
+            force[ParticleForces::fx + c] = ksl * (velocity[c] - row[ParticleState::vx + c]) + buoyancy;
           }
         }
-        drag[i * 4] = ksl;
+        implicit_drag[ParticleDragImplicit::ksl] = ksl;
       }
-      if (static_cast<std::int64_t>(w.index) == bad_at && n > 0) forces[2] = std::stod(bad_value);
-      p.write("particle_forces", pfc::protocol::ElementType::f64, {n, 3}, forces.data());
-      if (implicit) p.write("particle_drag_implicit", pfc::protocol::ElementType::f64, {n, 4}, drag.data());
+      if (static_cast<std::int64_t>(w.index) == bad_at && n > 0) forces[ParticleForces::fz] = std::stod(bad_value);
+      p.write(ParticleForces::name, pfc::protocol::ElementType::f64, {n, ParticleForces::width}, forces.data());
+      if (implicit)
+        p.write(ParticleDragImplicit::name, pfc::protocol::ElementType::f64, {n, ParticleDragImplicit::width},
+                drag.data());
       if (log_every > 0 && w.index % log_every == 0) {
         if (n > 0)
           std::printf("pfc-stokes-fluid '%s': window %llu: N = %llu; first: tag %.0f z = %.9g vz = %.9g\n", me.c_str(),
-                      static_cast<unsigned long long>(w.index), static_cast<unsigned long long>(n), s[0], s[3], s[6]);
+                      static_cast<unsigned long long>(w.index), static_cast<unsigned long long>(n),
+                      s[ParticleState::tag], s[ParticleState::z], s[ParticleState::vz]);
         else
           std::printf("pfc-stokes-fluid '%s': window %llu: N = 0\n", me.c_str(),
                       static_cast<unsigned long long>(w.index));
@@ -96,9 +114,20 @@ int main(int argc, char** argv) {
       }
       p.finish_window();
     }
-    return 0;
-  } catch (const pfc::UserError& e) {
+    return pfc::exit_code::kSuccess;
+  } catch (const pfc::client::RunStopped& e) {
     std::fprintf(stderr, "pfc-stokes-fluid: %s\n", e.what());
-    return 2;
+    return pfc::exit_code::kRunStopped;
+  } catch (const std::exception& e) {
+    // Its input, or a bug or malformed message (MalformedMessage, already
+    // reported: fail() sends once).
+    const bool user = dynamic_cast<const pfc::UserError*>(&e) != nullptr;
+    std::fprintf(stderr, "pfc-stokes-fluid: %s%s\n", user ? "" : "internal error: ", e.what());
+    try {
+      if (participant) participant->fail(e.what());
+    } catch (const std::exception& again) {
+      std::fprintf(stderr, "pfc-stokes-fluid: could not report this to the coupler: %s\n", again.what());
+    }
+    return user ? pfc::exit_code::kUserError : pfc::exit_code::kInternalError;
   }
 }

@@ -3,7 +3,8 @@ pfcFluidFoam: the fluid participant of pfc. An OpenFOAM (v1912) application,
 built against Debian's OpenFOAM libraries (OpenFOAM itself unmodified), that
 solves the volume-averaged incompressible Navier-Stokes equations of model A
 (He, Bayly & Hassanpour eqs. 1-2) with PIMPLE on the case's own mesh, and
-couples to the DEM through the pfc coupler:
+couples to the DEM through the pfc coupler (the fields: protocols/fields.md,
+in code pfc/protocol/fields.hpp):
   receives  particle_state  [N, 8]  (tag, x, v, radius)
   sends     particle_forces [N, 3]  (drag + pressure gradient, or pressure
             gradient only with particle_drag_implicit [N, 4] = Ksl, uf)
@@ -32,10 +33,17 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "couplingMonitor.H"
 #include "particleCoupling.H"
 #include "pfc/client/participant.hpp"
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
+#include "pfc/protocol/fields.hpp"
 
 namespace
 {
+
+using pfc::protocol::fields::ParticleDragImplicit;
+using pfc::protocol::fields::ParticleForces;
+using pfc::protocol::fields::ParticleRemovals;
+using pfc::protocol::fields::ParticleState;
 
 // OpenFOAM programs need its environment (WM_PROJECT_DIR for etc/controlDict);
 // set the Debian install's when the caller did not source its bashrc.
@@ -71,6 +79,22 @@ std::string firstNonFinite(const double* a, std::size_t rows, std::size_t cols, 
         }
     }
     return {};
+}
+
+// Prints a failure, reports it to the coupler when connected, and gives the
+// exit code.
+int reportFailure(pfc::client::Participant* participant, const std::string& text, int exitCode)
+{
+    std::fprintf(stderr, "pfcFluidFoam: %s\n", text.c_str());
+    try
+    {
+        if (participant) participant->fail(text);
+    }
+    catch (const std::exception& e)
+    {
+        std::fprintf(stderr, "pfcFluidFoam: could not report this to the coupler: %s\n", e.what());
+    }
+    return exitCode;
 }
 
 } // namespace
@@ -111,12 +135,12 @@ int main(int argc, char *argv[])
         const Foam::wordList dropPatches =
             couplingProperties.getOrDefault<Foam::wordList>("pressureDropPatches", Foam::wordList());
 
-        std::vector<std::string> offers{"particle_forces"};
-        if (implicitDrag) offers.push_back("particle_drag_implicit");
-        if (removeOutside) offers.push_back("particle_removals");
+        std::vector<std::string> offers{ParticleForces::name};
+        if (implicitDrag) offers.push_back(ParticleDragImplicit::name);
+        if (removeOutside) offers.push_back(ParticleRemovals::name);
         participant = std::make_unique<pfc::client::Participant>
         (
-            "fluid", offers, std::vector<std::string>{"particle_state"}
+            "fluid", offers, std::vector<std::string>{ParticleState::name}
         );
         const auto& welcome = participant->welcome();
         const double dt = welcome.window/welcome.substeps;
@@ -154,18 +178,19 @@ int main(int argc, char *argv[])
             pfc::fluid::CouplingReport report;
             auto t0 = Clock::now();
             // Particles of this window (none before the DEM's first answer).
-            if (participant->has("particle_state"))
+            if (participant->has(ParticleState::name))
             {
-                const auto state = participant->read("particle_state");
+                const auto state = participant->read(ParticleState::name);
                 const std::size_t n = state.header->rank == 2 ? state.header->shape[0] : 0;
-                if (state.header->rank != 2 || state.header->shape[1] != 8)
-                    throw pfc::UserError(fmt::format("particle_state of window {} has shape [{}, {}]; expected [N, 8] "
-                                                     "(see protocols/fields.md)", w.index, state.header->shape[0],
-                                                     state.header->shape[1]));
-                const std::string bad = firstNonFinite(state.f64(), n, 8, nullptr);
+                if (state.header->rank != 2 || state.header->shape[1] != ParticleState::width)
+                    throw pfc::UserError(fmt::format("{} of window {} has shape [{}, {}]; expected [N, {}] "
+                                                     "(see protocols/fields.md)", ParticleState::name, w.index,
+                                                     state.header->shape[0], state.header->shape[1],
+                                                     static_cast<std::size_t>(ParticleState::width)));
+                const std::string bad = firstNonFinite(state.f64(), n, ParticleState::width, nullptr);
                 if (!bad.empty())
                     throw pfc::UserError(fmt::format("participant 'fluid' received a non-finite value in field "
-                                                     "particle_state at sync point {}: {}", w.index, bad));
+                                                     "{} at sync point {}: {}", ParticleState::name, w.index, bad));
                 coupling.set_particles(state.f64(), n);
             }
             timings.seconds_coupling_models += secondsSince(t0);
@@ -216,24 +241,26 @@ int main(int argc, char *argv[])
 
             const auto& ps = coupling.particles();
             coupling.compute_forces(U, gradp, Ksl, KslUp, forces, implicitDrag ? &implicitColumns : nullptr, report);
-            const std::string bad = firstNonFinite(forces.data(), ps.size(), 3, &ps.tag);
+            const std::string bad = firstNonFinite(forces.data(), ps.size(), ParticleForces::width, &ps.tag);
             if (!bad.empty())
                 throw pfc::UserError(fmt::format("participant 'fluid' computed a non-finite value in field "
-                                                 "particle_forces at sync point {}: {}", w.index, bad));
+                                                 "{} at sync point {}: {}", ParticleForces::name, w.index, bad));
             double drop = 0;
             if (dropPatches.size() == 2)
                 drop = rhoFluid.value()*(patchMean(p, dropPatches[0]) - patchMean(p, dropPatches[1]));
             timings.seconds_coupling_models += secondsSince(t0);
 
             t0 = Clock::now();
-            participant->write("particle_forces", pfc::protocol::ElementType::f64, {ps.size(), 3}, forces.data());
+            participant->write(ParticleForces::name, pfc::protocol::ElementType::f64,
+                               {ps.size(), ParticleForces::width}, forces.data());
             if (implicitDrag)
-                participant->write("particle_drag_implicit", pfc::protocol::ElementType::f64, {ps.size(), 4},
-                                   implicitColumns.data());
+                participant->write(ParticleDragImplicit::name, pfc::protocol::ElementType::f64,
+                                   {ps.size(), ParticleDragImplicit::width}, implicitColumns.data());
             if (removeOutside)
             {
                 const std::vector<double> gone = coupling.outside_tags();
-                participant->write("particle_removals", pfc::protocol::ElementType::f64, {gone.size()}, gone.data());
+                participant->write(ParticleRemovals::name, pfc::protocol::ElementType::f64, {gone.size()},
+                                   gone.data());
             }
             participant->finish_window();
             timings.finished = Clock::now();
@@ -243,19 +270,38 @@ int main(int argc, char *argv[])
         }
         runTime.writeNow();
         Info<< "End\n" << endl;
-        return 0;
+        return pfc::exit_code::kSuccess;
     }
+    // OpenFOAM's fatal errors come from the case's dictionaries, mesh and
+    // fields: user errors (pfc/core/exit_codes.hpp).
     catch (const Foam::error& e)
     {
-        const std::string text = fmt::format("OpenFOAM stopped: {}", e.message().c_str());
-        std::fprintf(stderr, "pfcFluidFoam: %s\n", text.c_str());
-        if (participant) participant->fail(text);
-        return 1;
+        return reportFailure
+        (
+            participant.get(),
+            fmt::format("OpenFOAM stopped: {}", e.message().c_str()),
+            pfc::exit_code::kUserError
+        );
+    }
+    catch (const pfc::client::RunStopped& e)
+    {
+        // The coupler ended the run and says why in its own output.
+        std::fprintf(stderr, "pfcFluidFoam: %s\n", e.what());
+        return pfc::exit_code::kRunStopped;
     }
     catch (const pfc::UserError& e)
     {
-        std::fprintf(stderr, "pfcFluidFoam: %s\n", e.what());
-        if (participant) participant->fail(e.what());
-        return 1;
+        return reportFailure(participant.get(), e.what(), pfc::exit_code::kUserError);
+    }
+    catch (const std::exception& e)
+    {
+        // A bug, or a malformed message (pfc::client::MalformedMessage, which
+        // the client library has reported already: fail() sends once).
+        return reportFailure
+        (
+            participant.get(),
+            fmt::format("internal error (a bug of pfcFluidFoam; please report it): {}", e.what()),
+            pfc::exit_code::kInternalError
+        );
     }
 }

@@ -26,6 +26,7 @@
 
 #include "pfc/client/participant.hpp"
 #include "pfc/core/case_config.hpp"
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "received_comparison.hpp"
 #include "recorded_run.hpp"
@@ -81,7 +82,11 @@ int main(int argc, char** argv) {
                  "CSV with one row per array received: window, field, bitwise equal, largest |difference|");
   app.add_flag("--require-identical", require_identical,
                "stop the run at the first array received that is not bitwise equal to the recording");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pfc::exit_code::of_command_line(app, e);
+  }
 
   std::unique_ptr<pfc::client::Participant> participant;
   std::optional<pfc::client::ConnectOptions> options;
@@ -147,7 +152,10 @@ int main(int argc, char** argv) {
     std::printf("pfc-replay '%s': %llu windows played, %llu data messages sent; received:\n%s",
                 participant->name().c_str(), static_cast<unsigned long long>(windows),
                 static_cast<unsigned long long>(sent), comparison.summary().c_str());
-    return 0;
+    return pfc::exit_code::kSuccess;
+  } catch (const pfc::client::RunStopped& e) {
+    std::fprintf(stderr, "pfc-replay: %s\n", e.what());  // the coupler says why in its output
+    return pfc::exit_code::kRunStopped;
   } catch (const UserError& e) {
     std::fprintf(stderr, "pfc-replay: %s\n", e.what());
     std::fflush(stderr);
@@ -160,6 +168,15 @@ int main(int argc, char** argv) {
     } catch (const std::exception& again) {
       std::fprintf(stderr, "pfc-replay: could not report this to the coupler: %s\n", again.what());
     }
-    return 2;
+    return pfc::exit_code::kUserError;
+  } catch (const std::exception& e) {
+    // A bug, or a malformed message (pfc::client::MalformedMessage, already reported).
+    std::fprintf(stderr, "pfc-replay: internal error: %s\n", e.what());
+    try {
+      if (participant) participant->fail(fmt::format("internal error: {}", e.what()));
+    } catch (const std::exception& again) {
+      std::fprintf(stderr, "pfc-replay: could not report this to the coupler: %s\n", again.what());
+    }
+    return pfc::exit_code::kInternalError;
   }
 }

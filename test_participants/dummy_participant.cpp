@@ -13,11 +13,13 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
 #include "dummy_data.hpp"
 #include "pfc/client/participant.hpp"
 #include "pfc/core/case_config.hpp"
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 
 int main(int argc, char** argv) {
@@ -36,10 +38,23 @@ int main(int argc, char** argv) {
   app.add_option("--role", role, "role (default: from the case file)");
   auto* o = app.add_option("--offers", offers, "fields written (default: from the case file)")->delimiter(',');
   auto* n = app.add_option("--needs", needs, "fields read (default: from the case file)")->delimiter(',');
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pfc::exit_code::of_command_line(app, e);
+  }
   offers_set = o->count() > 0;
   needs_set = n->count() > 0;
 
+  // Failures are reported to the coupler from the handlers below, once connected.
+  std::unique_ptr<pfc::client::Participant> participant;
+  const auto report = [&](const std::string& message) {
+    try {
+      if (participant) participant->fail(message);  // sends nothing if the coupler stopped the run
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pfc-dummy: could not report this to the coupler: %s\n", e.what());
+    }
+  };
   try {
     auto options = pfc::client::ConnectOptions::from_environment();
     // A real backend knows what it offers and needs; the dummy takes it from the case file.
@@ -52,28 +67,28 @@ int main(int argc, char** argv) {
         if (!needs_set) needs = me->needs;
       }
     }
-    pfc::client::Participant participant(role, offers, needs, options);
-    const std::string& me = participant.name();
+    participant = std::make_unique<pfc::client::Participant>(role, offers, needs, options);
+    const std::string& me = participant->name();
     std::fprintf(stdout, "pfc-dummy '%s' (%s): connected, %zu offers, %zu needs, %llu elements\n", me.c_str(),
                  role.c_str(), offers.size(), needs.size(), static_cast<unsigned long long>(elements));
 
     std::vector<double> out(elements), expected(elements);
     std::uint64_t windows = 0, arrays_checked = 0, mismatches = 0, missing = 0;
     pfc::client::Window w;
-    while (participant.next_window(w)) {
+    while (participant->next_window(w)) {
       const auto k = static_cast<std::int64_t>(w.index);
       if (k == die_at) ::raise(SIGKILL);
       if (k == hang_at) std::this_thread::sleep_for(std::chrono::hours(1));
       if (k == fail_at) {
-        participant.fail(fmt::format("told to fail at window {} (--fail-at-window)", k));
-        return 4;
+        participant->fail(fmt::format("told to fail at window {} (--fail-at-window)", k));
+        return pfc::exit_code::kUserError;
       }
       for (const auto& field : needs) {
-        if (!participant.has(field)) {
+        if (!participant->has(field)) {
           ++missing;  // normal in window 0 for fields produced later in the window
           continue;
         }
-        const auto view = participant.read(field);
+        const auto view = participant->read(field);
         pfc::dummy::fill(field, view.header->sync_point, expected);
         if (view.count() != elements || std::memcmp(view.bytes, expected.data(), elements * sizeof(double)) != 0) {
           ++mismatches;
@@ -86,21 +101,31 @@ int main(int argc, char** argv) {
       // "Compute": substeps with a heartbeat each, as a real solver would.
       for (int s = 0; s < w.substeps; ++s) {
         if (compute_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(compute_ms / w.substeps));
-        participant.heartbeat();
+        participant->heartbeat();
       }
       for (const auto& field : offers) {
         pfc::dummy::fill(field, w.index, out);
-        participant.write(field, out.data(), out.size());
+        participant->write(field, out.data(), out.size());
       }
-      participant.finish_window();
+      participant->finish_window();
       ++windows;
     }
     std::fprintf(stdout, "pfc-dummy '%s': %llu windows, %llu arrays checked, %llu mismatches, %llu not yet available\n",
                  me.c_str(), static_cast<unsigned long long>(windows), static_cast<unsigned long long>(arrays_checked),
                  static_cast<unsigned long long>(mismatches), static_cast<unsigned long long>(missing));
-    return mismatches == 0 ? 0 : 3;
+    // A received array that differs from what was sent is pfc's fault: the transport's.
+    return mismatches == 0 ? pfc::exit_code::kSuccess : pfc::exit_code::kInternalError;
+  } catch (const pfc::client::RunStopped& e) {
+    std::fprintf(stderr, "pfc-dummy: %s\n", e.what());
+    return pfc::exit_code::kRunStopped;
   } catch (const pfc::UserError& e) {
     std::fprintf(stderr, "pfc-dummy: %s\n", e.what());
-    return 2;
+    report(e.what());
+    return pfc::exit_code::kUserError;
+  } catch (const std::exception& e) {
+    // A bug, or a malformed message (pfc::client::MalformedMessage, already reported).
+    std::fprintf(stderr, "pfc-dummy: internal error: %s\n", e.what());
+    report(fmt::format("internal error: {}", e.what()));
+    return pfc::exit_code::kInternalError;
   }
 }

@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "pfc/core/case_config.hpp"
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/coupler/run_case.hpp"
 #include "pfc/scheduler/coupling_scheme.hpp"
@@ -71,12 +72,16 @@ int main(int argc, char** argv) {
   serve->add_flag("--no-progress", no_progress, "no progress display");
   serve->group("");  // internal: hidden from --help
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return pfc::exit_code::of_command_line(app, e);
+  }
   try {
     if (*trace) {
       pfc::trace::TraceReader reader(trace_file);
       std::printf("%s", reader.summary().c_str());
-      return 0;
+      return pfc::exit_code::kSuccess;
     }
     const pfc::CaseConfig config = load(case_file);
     pfc::coupler::RunOptions options;
@@ -86,21 +91,23 @@ int main(int argc, char** argv) {
       std::printf("pfc: %s is valid: %zu participants, %zu fields, %lld windows\n", config.path.c_str(),
                   config.participants.size(), config.fields.size(), static_cast<long long>(config.num_windows));
       if (dry_run) print_schedule(config, dry_windows);
-      return 0;
+      return pfc::exit_code::kSuccess;
     }
     if (*run && dry_run) {
       print_schedule(config, dry_windows);
-      return 0;
+      return pfc::exit_code::kSuccess;
     }
+    // kSuccess, or kRunStopped when the run failed (over MPI: mpirun's own
+    // exit code, non-zero then).
     if (*serve) return pfc::coupler::serve_case(config, options);
     return pfc::coupler::run_case(config, options);
   } catch (const pfc::UserError& e) {
     std::fprintf(stderr, "pfc: %s\n", e.what());
-    return 2;
+    return pfc::exit_code::kUserError;
   } catch (const std::exception& e) {
     // Not a user error: a bug or a library failing underneath (the children and
     // the trace are closed by their destructors on the way here).
     std::fprintf(stderr, "pfc: internal error: %s; please report it with the run's logs\n", e.what());
-    return 3;
+    return pfc::exit_code::kInternalError;
   }
 }

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 
 #include "pfc/core/assert.hpp"
@@ -71,16 +72,25 @@ Participant::Participant(std::string role, std::vector<std::string> offers, std:
   send_control(MessageKind::hello, protocol::encode_hello(hello));
 
   // The coupler answers once every participant has said hello: wait as long as it may take.
+  // Until the welcome this participant has no index in the run, under which
+  // the coupler would take a report: a malformed message here is not reported
+  // (the coupler sees the process end).
+  failure_reported_ = true;
   Header h;
-  while (!transport_->receive(std::chrono::milliseconds(1000), h, sink_)) {
-    if (::getppid() == 1) throw UserError(fmt::format("participant '{}': the coupler went away during connect", name()));
+  while (!receive(std::chrono::milliseconds(1000), h, /*connecting=*/true)) {
+    if (::getppid() == 1) throw RunStopped(fmt::format("participant '{}': the coupler went away during connect", name()));
   }
   if (h.kind == MessageKind::error)
-    throw UserError(fmt::format("participant '{}': the coupler ended the run at connect: {}", name(), text_of(control_)));
+    throw RunStopped(fmt::format("participant '{}': the coupler ended the run at connect: {}", name(), text_of(control_)));
   if (h.kind != MessageKind::welcome)
     throw UserError(fmt::format("participant '{}': expected welcome from the coupler, got {}", name(),
                                 protocol::to_string(h.kind)));
-  welcome_ = protocol::decode_welcome(text_of(control_));
+  try {
+    welcome_ = protocol::decode_welcome(text_of(control_));
+  } catch (const protocol::DecodeError& e) {
+    throw MalformedMessage(fmt::format("participant '{}': the coupler's welcome is malformed: {}", name(), e.what()));
+  }
+  failure_reported_ = false;
   for (const auto& f : welcome_.fields) field_ids_[f.name] = f.id;
   written_.assign(welcome_.fields.size(), -1);
   std::vector<transport::PeerAddress> peers;
@@ -135,12 +145,32 @@ std::byte* Participant::place(const Header& header) {
   return slot.bytes.data();
 }
 
+bool Participant::receive(std::chrono::milliseconds timeout, Header& header, bool connecting) {
+  try {
+    return transport_->receive(timeout, header, sink_);
+  } catch (const protocol::DecodeError& e) {
+    // The run cannot go on without that message: stop it as any other failure,
+    // with the coupler told why (the transport's state of that sender is lost).
+    const std::string message = fmt::format(
+        "participant '{}' received a malformed message while waiting for {}: {}; the run cannot go on (a bug of "
+        "pfc, or a program that is not a participant of this run writing to its sockets)",
+        name(), connecting ? std::string("the coupler's welcome") : fmt::format("window {}", next_index_), e.what());
+    try {
+      fail(message);
+    } catch (const std::exception& again) {
+      std::fprintf(stderr, "participant '%s': could not report this to the coupler: %s\n", name().c_str(),
+                   again.what());
+    }
+    throw MalformedMessage(message);
+  }
+}
+
 void Participant::receive_one() {
   Header h;
   // A short wait first: when nothing comes, this participant waits for others,
   // and its pending ack goes out before the longer wait.
   if (!pending_acks_.empty()) {
-    if (transport_->receive(kAckInterval, h, sink_)) {
+    if (receive(kAckInterval, h, false)) {
       handle(h);
       return;
     }
@@ -149,8 +179,8 @@ void Participant::receive_one() {
   // Waiting for others to compute may take long; the coupler's own timeouts end
   // the run if one of them hangs (and tell everyone), and a dead coupler is seen
   // as a new parent.
-  while (!transport_->receive(std::chrono::milliseconds(1000), h, sink_)) {
-    if (::getppid() == 1) throw UserError(fmt::format("participant '{}': the coupler went away", name()));
+  while (!receive(std::chrono::milliseconds(1000), h, false)) {
+    if (::getppid() == 1) throw RunStopped(fmt::format("participant '{}': the coupler went away", name()));
   }
   handle(h);
 }
@@ -171,7 +201,8 @@ void Participant::handle(const Header& h) {
       break;
     case MessageKind::error:
       finished_ = true;
-      throw UserError(fmt::format("participant '{}': the coupler stopped the run: {}", name(), text_of(control_)));
+      failure_reported_ = true;  // the coupler knows, and tells everyone
+      throw RunStopped(fmt::format("participant '{}': the coupler stopped the run: {}", name(), text_of(control_)));
     default:
       throw UserError(fmt::format("participant '{}': unexpected {} message from participant {}", name(),
                                   protocol::to_string(h.kind), h.sender));
@@ -330,8 +361,10 @@ void Participant::send_pending_ack() {
 }
 
 void Participant::fail(const std::string& message) {
-  send_control(MessageKind::error, message);
+  if (failure_reported_) return;
+  failure_reported_ = true;
   finished_ = true;
+  send_control(MessageKind::error, message);
 }
 
 }  // namespace pfc::client

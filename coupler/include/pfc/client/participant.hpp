@@ -15,19 +15,50 @@
 // test_participants/dummy_participant.cpp is a complete example.
 // Where to connect comes from the environment set by `pfc run`: PFC_PARTICIPANT,
 // PFC_TRANSPORT, PFC_ENDPOINT, PFC_CASE.
+//
+// Errors, and the exit code a program gives for each
+// (pfc/core/exit_codes.hpp, docs/architecture.md "Exit codes"):
+//   RunStopped        the coupler ended the run (another participant failed):
+//                     exit_code::kRunStopped; nothing to report back
+//   UserError         the program's input is wrong: report it with fail(),
+//                     exit_code::kUserError
+//   MalformedMessage  a message on the wire could not be decoded; already
+//                     reported to the coupler: exit_code::kInternalError
+// fail() sends one report at most and none once the coupler has stopped the
+// run, so a program's handlers may call it for any failure.
 #include <chrono>
 #include <cstdint>
 #include <map>
 #include <utility>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "pfc/core/user_error.hpp"
 #include "pfc/protocol/handshake.hpp"
 #include "pfc/protocol/header.hpp"
 #include "pfc/transport/transport.hpp"
 
 namespace pfc::client {
+
+// The coupler stopped the run: another participant failed, went silent or
+// left, and the coupler's message (what()) names it. The coupler knows: there
+// is nothing to report back.
+class RunStopped : public UserError {
+ public:
+  explicit RunStopped(const std::string& message) : UserError(message) {}
+};
+
+// A message that reached this participant could not be decoded
+// (protocol::DecodeError: corrupted, truncated, of another protocol version).
+// Not the user's to fix: a bug of pfc, or a program that is not a pfc
+// participant writing to its sockets. The client library has already reported
+// it to the coupler (once the welcome gave it its place in the run).
+class MalformedMessage : public std::runtime_error {
+ public:
+  explicit MalformedMessage(const std::string& message) : std::runtime_error(message) {}
+};
 
 struct Window {
   std::uint64_t index = 0;   // sync point
@@ -80,7 +111,9 @@ class Participant {
   // rate-limited, so calling it every substep is cheap.
   void heartbeat();
   void finish_window();  // ack of the current window
-  // Reports a failure to the coupler, which stops the run naming this participant.
+  // Reports a failure to the coupler, which stops the run naming this
+  // participant. Once: a second call, or a call after the coupler stopped the
+  // run (RunStopped), sends nothing.
   void fail(const std::string& message);
 
  private:
@@ -93,6 +126,8 @@ class Participant {
   void send_control(protocol::MessageKind kind, const std::string& text = {});
   std::uint32_t field_id(const std::string& name) const;
   std::byte* place(const protocol::Header& header);  // the transport's PayloadSink
+  // transport_->receive: a malformed message is reported and becomes MalformedMessage.
+  bool receive(std::chrono::milliseconds timeout, protocol::Header& header, bool connecting);
   void receive_one();                                // waits for and handles one message
   void handle(const protocol::Header& header);       // a message from the coupler or a peer
   bool released_by_data(std::uint64_t window) const;  // false: that step waits for the coupler's advance
@@ -128,6 +163,7 @@ class Participant {
   Window current_;
   bool in_window_ = false;
   bool finished_ = false;
+  bool failure_reported_ = false;  // fail() sent its report, or the coupler stopped the run
   std::chrono::steady_clock::time_point last_sent_;
 };
 
