@@ -15,11 +15,26 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 option(PFC_BUILD_TESTS "Build the tests" ON)
 option(PFC_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(PFC_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" ON)
+# In CI (CI=true) a machine without a solver or without clang/libFuzzer must not
+# go green by registering fewer tests: the configure fails instead.
+if("$ENV{CI}" MATCHES "^(1|[Tt]rue|TRUE|[Yy]es)$")
+  set(pfc_in_ci ON)
+else()
+  set(pfc_in_ci OFF)
+endif()
+option(PFC_REQUIRE_ALL "Fail the configure when OpenFOAM, LIGGGHTS or clang with libFuzzer is missing" ${pfc_in_ci})
+# Internal: the second, clang-built configure of this tree that builds only the
+# fuzz targets (tests/fuzz; started by tests/CMakeLists.txt as an external project).
+option(PFC_FUZZ_ONLY "Build only the libFuzzer targets (the clang build under build/fuzz)" OFF)
 
 # Every program of the project lands in one folder, so case files can name
 # executables as ${pfc_bin}/name.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
+if(PFC_FUZZ_ONLY)
+  set(PFC_BUILD_TESTS OFF)
+  set(PFC_BUILD_BENCHMARKS OFF)
+endif()
 include(Dependencies)
 
 # ccache, when installed, keeps rebuilds of the OpenFOAM and LIGGGHTS adapters short.
@@ -35,6 +50,18 @@ option(PFC_WERROR "Treat warnings in pfc's own code as errors" OFF)
 add_compile_options(-Wall -Wextra)
 if(PFC_WERROR)
   add_compile_options(-Werror)
+endif()
+
+if(PFC_FUZZ_ONLY)
+  # Every library the fuzz targets link, instrumented for libFuzzer's coverage and
+  # with sanitizers whose first finding ends the run.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(protocols/codec EXCLUDE_FROM_ALL)
+  add_subdirectory(core EXCLUDE_FROM_ALL)
+  add_subdirectory(coupler EXCLUDE_FROM_ALL)
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 add_subdirectory(protocols/codec)

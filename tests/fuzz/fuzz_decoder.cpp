@@ -1,8 +1,11 @@
 // libFuzzer target: the decoder must turn any byte string into a message or a
-// DecodeError, never a crash, a sanitizer report or a huge allocation.
-// Build: clang (see tests/CMakeLists.txt); run: ./pfc_fuzz_decoder -max_total_time=60
+// DecodeError, never a crash, a sanitizer report or a huge allocation. A
+// message it accepts encodes back to the same bytes.
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <string>
 
 #include "pfc/protocol/codec.hpp"
 #include "pfc/protocol/handshake.hpp"
@@ -13,6 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   limits.max_payload_bytes = std::uint64_t{1} << 20;
   try {
     const auto m = pfc::protocol::decode_message(bytes, size, limits);
+    const auto again = pfc::protocol::encode_message(m.header, m.payload.data());
+    if (again.size() != size || std::memcmp(again.data(), data, size) != 0) std::abort();  // not a round trip
     if (m.header.kind == pfc::protocol::MessageKind::hello)
       (void)pfc::protocol::decode_hello(std::string(reinterpret_cast<const char*>(m.payload.data()), m.payload.size()));
   } catch (const pfc::protocol::DecodeError&) {
