@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -41,7 +42,13 @@ std::vector<std::map<std::string, double>> read_csv(const fs::path& path, std::v
 
 TEST(DemAdapterTimings, OneRowPerWindowWithItsPiecesInsideItsClockInterval) {
   const fs::path source = fs::path(PFC_SOURCE_DIR) / "cases" / "dem_stokes_settling";
-  if (!fs::exists(std::string(PFC_BIN_DIR) + "/pfc-liggghts")) GTEST_SKIP() << "pfc-liggghts not built";
+  if (!fs::exists(std::string(PFC_BIN_DIR) + "/pfc-liggghts")) {
+    // In CI every dependency is there: a missing adapter is a failure, not a skip.
+    const char* ci = std::getenv("CI");
+    if (ci != nullptr && (std::string(ci) == "true" || std::string(ci) == "1"))
+      FAIL() << "pfc-liggghts is not built in " << PFC_BIN_DIR << " (CI=true: LIGGGHTS is required)";
+    GTEST_SKIP() << "pfc-liggghts not built";
+  }
   const fs::path dir = fs::temp_directory_path() / ("pfc-dem-timings-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
