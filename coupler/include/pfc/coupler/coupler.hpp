@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "pfc/core/case_config.hpp"
+#include "pfc/coupler/progress_display.hpp"  // Progress
 #include "pfc/transport/transport.hpp"
 
 namespace pfc::trace {
@@ -26,14 +27,6 @@ namespace pfc::coupler {
 // of `pfc run`). Returns a description such as "was killed by signal 9 (SIGKILL)".
 using LivenessCheck = std::function<std::optional<std::string>(int participant)>;
 
-struct Progress {
-  std::uint64_t windows_done = 0;
-  std::uint64_t windows_total = 0;
-  double time = 0;           // simulated [s]
-  double end_time = 0;       // [s]
-  double wall_seconds = 0;
-  std::uint64_t bytes_forwarded = 0;
-};
 using ProgressCallback = std::function<void(const Progress&)>;
 
 struct RunSummary {
