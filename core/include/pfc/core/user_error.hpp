@@ -1,5 +1,5 @@
 #pragma once
-// The two kinds of failure (DEVELOPERS.md, "How we want the code"):
+// The two kinds of failure:
 //  - UserError: the user can fix it (bad case file, bad input, a peer that does
 //    not answer). Its message names the file, key, participant or sync point and
 //    says what to do. Programs print it alone, without a stack of context.
