@@ -250,11 +250,12 @@ TEST(Codec, ChecksumIsPlainXxh3ForEveryLengthAndSlicing) {
 
 TEST(Handshake, HelloAndWelcomeRoundTrip) {
   Hello h{"dem", "dem", kVersion, {"particle_state"}, {"particle_forces", "body_kinematics"}, "0123456789abcdef", 42,
-          "host"};
+          "host", "ipc:///tmp/pfc-1/dem.ipc"};
   const Hello back = decode_hello(encode_hello(h));
   EXPECT_EQ(back.name, "dem");
   EXPECT_EQ(back.needs.size(), 2u);
   EXPECT_EQ(back.case_hash, "0123456789abcdef");
+  EXPECT_EQ(back.data_endpoint, "ipc:///tmp/pfc-1/dem.ipc");
   Welcome w;
   w.participant_index = 1;
   w.fields = {{"particle_state", 0}, {"particle_forces", 1}};
