@@ -25,7 +25,6 @@
 //  * memcpy: one process copying the same bytes between two warm buffers.
 // The program starts itself in hidden modes (participant, serve, raw-zmq-echo,
 // raw-mpi) for the other processes.
-#include <CLI/CLI.hpp>
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -35,6 +34,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -52,10 +52,10 @@
 
 #include "pfc/client/participant.hpp"
 #include "pfc/core/case_config.hpp"
-#include "pfc/protocol/codec.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/coupler/child_processes.hpp"
 #include "pfc/coupler/coupler.hpp"
+#include "pfc/protocol/codec.hpp"
 #include "pfc/trace/trace_writer.hpp"
 #include "pfc/transport/frame.hpp"
 #include "pfc/transport/transport_registry.hpp"
@@ -121,7 +121,8 @@ using Results = std::map<std::uint64_t, Stats>;  // doubles -> round trip
 
 void write_results(const std::string& path, const Results& r) {
   std::ofstream out(path);
-  for (const auto& [n, s] : r) out << n << ' ' << s.median_us << ' ' << s.mean_us << ' ' << s.min_us << ' ' << s.n << '\n';
+  for (const auto& [n, s] : r)
+    out << n << ' ' << s.median_us << ' ' << s.mean_us << ' ' << s.min_us << ' ' << s.n << '\n';
   if (!out) throw pfc::UserError("cannot write " + path);
 }
 
@@ -214,7 +215,8 @@ std::vector<std::string> mpirun_prefix() {
 
 void run_checked(const std::vector<std::string>& cmd, const std::string& log, const std::string& what) {
   const int code = wait_for(spawn(cmd, log));
-  if (code != 0) throw pfc::UserError(fmt::format("{} failed (exit code {}); {} ends with:\n{}", what, code, log, tail_of(log)));
+  if (code != 0)
+    throw pfc::UserError(fmt::format("{} failed (exit code {}); {} ends with:\n{}", what, code, log, tail_of(log)));
 }
 
 // ---------------------------------------------------------------------------
@@ -506,7 +508,8 @@ int participant_main(const std::string& name, const std::string& transport, cons
         } else if (k < plan.total()) {
           // Bitwise check in the second window of each segment (a warm-up window, not measured).
           for (std::size_t s = 0; s < plan.sizes.size(); ++s)
-            if (k == plan.start_of(s) + 1 && std::memcmp(y.f64() + 1, x.data() + 1, (expected - 1) * sizeof(double)) != 0)
+            if (k == plan.start_of(s) + 1 &&
+                std::memcmp(y.f64() + 1, x.data() + 1, (expected - 1) * sizeof(double)) != 0)
               ++bad;
         }
       }
@@ -516,7 +519,8 @@ int participant_main(const std::string& name, const std::string& transport, cons
     p.finish_window();
   }
   write_results(out_file, segment_stats(plan, stamps));
-  if (bad) std::fprintf(stderr, "participant a: %llu windows received a wrong y\n", static_cast<unsigned long long>(bad));
+  if (bad)
+    std::fprintf(stderr, "participant a: %llu windows received a wrong y\n", static_cast<unsigned long long>(bad));
   return bad ? 3 : 0;
 }
 
@@ -563,8 +567,8 @@ class TimingHub final : public pfc::transport::HubTransport {
   std::string summary() const {
     const double total = std::chrono::duration<double>(Clock::now() - started_).count();
     const double r = std::chrono::duration<double>(receive_).count(), s = std::chrono::duration<double>(send_).count();
-    return fmt::format("coupler time {:.3f} s: waiting in receive {:.3f} s, in send {:.3f} s, own work {:.3f} s", total, r,
-                       s, total - r - s);
+    return fmt::format("coupler time {:.3f} s: waiting in receive {:.3f} s, in send {:.3f} s, own work {:.3f} s", total,
+                       r, s, total - r - s);
   }
 
  private:
@@ -576,7 +580,8 @@ class TimingHub final : public pfc::transport::HubTransport {
 // `serve`: the coupler as the first application of the MPMD job.
 int serve_main(const std::string& case_file) {
   const pfc::CaseConfig config = pfc::load_case(case_file);
-  pfc::transport::HubOptions hub_options{config.transport, names_of(config), config.directory, config.trace.enabled};
+  pfc::transport::HubOptions hub_options{config.transport, names_of(config), config.directory, config.trace.enabled,
+                                         case_file};
   auto hub = pfc::transport::find_transport(config.transport.type).make_hub(hub_options);
   auto trace = open_trace(config);
   TimingHub timed(*hub);
@@ -617,7 +622,8 @@ std::string write_case(const RunSpec& spec, const Plan& plan, bool trace, const 
   if (spec.protocol == "tcp") out << "  tcp_host: 127.0.0.1\n  tcp_port: 0\n";
   out << "  timeout: 120\n  connect_timeout: 60\n"
       << "scheme:\n  type: serial_staggered\n  order: [a, b]\n"
-      << "trace:\n  enabled: " << (trace ? "true" : "false") << "\n  file: \"" << trace_dir_storage() << "/trace-" << tag << ".h5\"\n"
+      << "trace:\n  enabled: " << (trace ? "true" : "false") << "\n  file: \"" << trace_dir_storage() << "/trace-"
+      << tag << ".h5\"\n"
       << "participants:\n";
   for (const char* name : {"a", "b"}) {
     const bool a = name[0] == 'a';
@@ -650,7 +656,7 @@ Results run_pfc(const RunSpec& spec, const Plan& plan, bool trace, const std::st
     run_checked(cmd, dir + "/mpi-" + tag + ".log", "the MPI run (" + tag + ")");
   } else {
     // As `pfc run` does for zmq: the coupler here, the participants as children.
-    pfc::transport::HubOptions hub_options{config.transport, names_of(config), dir, config.trace.enabled};
+    pfc::transport::HubOptions hub_options{config.transport, names_of(config), dir, config.trace.enabled, config.path};
     auto hub = pfc::transport::find_transport(config.transport.type).make_hub(hub_options);
     auto tracer = open_trace(config);
     pfc::coupler::ChildProcesses children;
@@ -700,7 +706,7 @@ std::string mark(bool pass) { return pass ? "PASS" : "MISS"; }
 struct Row {
   std::string transport;
   std::uint64_t n;
-  Stats raw, pfc, traced, copy;  // raw, pfc, traced: the round with the lowest median
+  Stats raw, pfc, traced, copy;                               // raw, pfc, traced: the round with the lowest median
   std::vector<double> raw_rounds, pfc_rounds, traced_rounds;  // median of each round [us]
 };
 
@@ -723,10 +729,12 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
     std::printf("Each figure is the best of %zu rounds (lowest median of the round's round trips).\n",
                 rows.front().pfc_rounds.size());
   std::printf("Traces written to %s.\n", trace_dir_storage().c_str());
-  std::printf("Machine: %s. Round trips are medians; bandwidth = 2 x array bytes / round trip\n", machine_text().c_str());
+  std::printf("Machine: %s. Round trips are medians; bandwidth = 2 x array bytes / round trip\n",
+              machine_text().c_str());
   std::printf("(bytes delivered per second, both directions); memcpy = array bytes / time of one copy.\n\n");
-  std::printf("| transport | doubles | raw RT [us] | pfc RT [us] | pfc/raw | raw BW [GB/s] | pfc BW [GB/s] | pfc/raw BW "
-              "| traced RT [us] | traced/untraced | memcpy [GB/s] |\n");
+  std::printf(
+      "| transport | doubles | raw RT [us] | pfc RT [us] | pfc/raw | raw BW [GB/s] | pfc BW [GB/s] | pfc/raw BW "
+      "| traced RT [us] | traced/untraced | memcpy [GB/s] |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Row& r : rows) {
     const double ratio = r.pfc.median_us / r.raw.median_us;
@@ -745,7 +753,8 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
   std::printf("\nTargets:\n");
   std::vector<std::string> transports;
   for (const Row& r : rows)
-    if (std::find(transports.begin(), transports.end(), r.transport) == transports.end()) transports.push_back(r.transport);
+    if (std::find(transports.begin(), transports.end(), r.transport) == transports.end())
+      transports.push_back(r.transport);
   for (const auto& t : transports) {
     std::string small = "not measured", large = "not measured", traced;
     bool trace_ok = true;
@@ -808,11 +817,13 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
                 rounds_text(r.pfc_rounds).c_str(), r.pfc.min_us, r.pfc.mean_us, rounds_text(r.traced_rounds).c_str(),
                 r.traced.min_us, r.traced.mean_us);
   if (trace_alone.empty()) return;
-  std::printf("\nPieces, in this process: XXH3 payload checksum of one array; the trace writer alone (one window = x "
-              "and y\nin 1 MiB pieces + flush(), as the coupler records them); write(2) of the same bytes to the same "
-              "folder:\n\n");
-  std::printf("| doubles | XXH3 [us] | XXH3 [GB/s] | trace window [us] | trace [GB/s] | write(2) [us] | write(2) [GB/s] |\n"
-              "|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "\nPieces, in this process: XXH3 payload checksum of one array; the trace writer alone (one window = x "
+      "and y\nin 1 MiB pieces + flush(), as the coupler records them); write(2) of the same bytes to the same "
+      "folder:\n\n");
+  std::printf(
+      "| doubles | XXH3 [us] | XXH3 [GB/s] | trace window [us] | trace [GB/s] | write(2) [us] | write(2) [GB/s] |\n"
+      "|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& [n, f] : trace_alone)
     std::printf("| %s | %.1f | %.2f | %.1f | %.3f | %.1f | %.3f |\n", doubles_text(n).c_str(), f.checksum.median_us,
                 gbps(n, f.checksum.median_us, 1), f.trace.median_us, gbps(n, f.trace.median_us, 2), f.write.median_us,
@@ -824,8 +835,9 @@ void print_report(const std::vector<Row>& rows, const std::map<std::uint64_t, Tr
   // them. Only from 1e6 doubles: the writer-alone window includes a flush(),
   // which the recorder skips while later windows queue up, so for small
   // windows it overstates the writer's share.
-  std::printf("\nTracing floor from 1e6 doubles: the trace writer alone per window / the untraced pfc round trip "
-              "(traced/untraced can be no lower):\n");
+  std::printf(
+      "\nTracing floor from 1e6 doubles: the trace writer alone per window / the untraced pfc round trip "
+      "(traced/untraced can be no lower):\n");
   for (const Row& r : rows) {
     const auto f = trace_alone.find(r.n);
     if (r.n < 1000000 || f == trace_alone.end() || r.traced_rounds.empty() || r.pfc.median_us <= 0) continue;
@@ -841,7 +853,7 @@ struct DriverOptions {
   std::vector<std::string> parts{"raw", "pfc", "traced"};
   std::vector<std::uint64_t> sizes;  // override of the plan
   std::vector<int> windows;
-  int rounds = 0;  // 0: 3, or 1 with --quick
+  int rounds = 0;         // 0: 3, or 1 with --quick
   std::string trace_dir;  // "" = the work folder in /tmp
 };
 
@@ -858,8 +870,7 @@ int driver_main(const DriverOptions& o) {
   if (!o.sizes.empty()) {
     plan.sizes = o.sizes;
     plan.windows = o.windows;
-    if (plan.windows.size() != plan.sizes.size())
-      throw pfc::UserError("--windows needs one count per --sizes entry");
+    if (plan.windows.size() != plan.sizes.size()) throw pfc::UserError("--windows needs one count per --sizes entry");
     for (int w : plan.windows)
       if (w < plan.warmup + 1) throw pfc::UserError(fmt::format("--windows: at least {} per size", plan.warmup + 1));
   }
@@ -883,7 +894,8 @@ int driver_main(const DriverOptions& o) {
     trace_dir_storage() = dir;
   } else {
     std::string t = o.trace_dir + "/pfc-bench-traces-XXXXXX";
-    if (!::mkdtemp(t.data())) throw pfc::UserError(fmt::format("--trace-dir: cannot create a folder in {}", o.trace_dir));
+    if (!::mkdtemp(t.data()))
+      throw pfc::UserError(fmt::format("--trace-dir: cannot create a folder in {}", o.trace_dir));
     trace_dir_storage() = t;
   }
   struct Cleanup {
@@ -906,10 +918,14 @@ int driver_main(const DriverOptions& o) {
   // with the lowest median.
   std::vector<RunSpec> specs;
   for (const auto& label : o.transports) {
-    if (label == "zmq-ipc") specs.push_back({label, "zmq", "ipc"});
-    else if (label == "zmq-tcp") specs.push_back({label, "zmq", "tcp"});
-    else if (label == "mpi") specs.push_back({label, "mpi", ""});
-    else throw pfc::UserError("unknown transport '" + label + "'; expected zmq-ipc, zmq-tcp or mpi");
+    if (label == "zmq-ipc")
+      specs.push_back({label, "zmq", "ipc"});
+    else if (label == "zmq-tcp")
+      specs.push_back({label, "zmq", "tcp"});
+    else if (label == "mpi")
+      specs.push_back({label, "mpi", ""});
+    else
+      throw pfc::UserError("unknown transport '" + label + "'; expected zmq-ipc, zmq-tcp or mpi");
   }
   std::vector<Row> rows;
   for (const auto& spec : specs)
@@ -956,8 +972,10 @@ int main(int argc, char** argv) {
   app.add_option("--transports", o.transports, "which of zmq-ipc, zmq-tcp, mpi (default: all)")->delimiter(',');
   app.add_option("--parts", o.parts, "which of raw, pfc, traced (default: all)")->delimiter(',');
   app.add_option("--sizes", o.sizes, "array sizes [doubles] instead of 1e3..1e7")->delimiter(',');
-  app.add_option("--windows", o.windows, "round trips per size (with --sizes), the first 2 not measured")->delimiter(',');
-  app.add_option("--rounds", o.rounds, "repeat every measurement this often, report the best round (default 3, --quick 1)");
+  app.add_option("--windows", o.windows, "round trips per size (with --sizes), the first 2 not measured")
+      ->delimiter(',');
+  app.add_option("--rounds", o.rounds,
+                 "repeat every measurement this often, report the best round (default 3, --quick 1)");
   app.add_flag("--keep", o.keep, "keep the work folder in /tmp (case files, logs)");
   app.add_option("--trace-dir", o.trace_dir, "write the traces in this folder (e.g. /dev/shm: without the disk's cost)")
       ->check(CLI::ExistingDirectory);

@@ -18,8 +18,7 @@ class Handle {
   Handle() = default;
   Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
   ~Handle() { close(); }
-  Handle(Handle&& other) noexcept
-      : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
+  Handle(Handle&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
   Handle& operator=(Handle&& other) noexcept {
     if (this != &other) {
       close();

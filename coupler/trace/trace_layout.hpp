@@ -128,8 +128,7 @@ inline Handle file_access(bool swmr_format) {
 // form, otherwise the native in-memory form of Row. Both use Row's offsets.
 inline Handle make_row_type(bool file) {
   const hsize_t rank_dims[1] = {protocol::kMaxRank};
-  Handle shape_type(H5Tarray_create2(file ? H5T_STD_U64LE : H5T_NATIVE_UINT64, 1, rank_dims),
-                    H5Tclose);
+  Handle shape_type(H5Tarray_create2(file ? H5T_STD_U64LE : H5T_NATIVE_UINT64, 1, rank_dims), H5Tclose);
   PFC_ASSERT(shape_type.valid(), "cannot create the shape array type: {}", hdf5_error_text());
 
   struct Member {

@@ -66,14 +66,12 @@ struct TraceReader::Impl {
 
   void open() {
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-      throw UserError("trace file '" + path + "' does not exist; check the path");
+    if (!std::filesystem::exists(path, ec)) throw UserError("trace file '" + path + "' does not exist; check the path");
     if (std::filesystem::is_directory(path, ec))
       throw UserError("'" + path + "' is a directory, not a trace file; pass the .h5 file");
     const htri_t is_hdf5 = H5Fis_hdf5(path.c_str());
     if (is_hdf5 < 0)
-      throw UserError("cannot read '" + path + "': " + hdf5_error_text() +
-                      "; check that the file is readable");
+      throw UserError("cannot read '" + path + "': " + hdf5_error_text() + "; check that the file is readable");
     if (is_hdf5 == 0) not_a_trace("it is not an HDF5 file");
 
     Handle fapl = detail::file_access(false);
@@ -96,8 +94,7 @@ struct TraceReader::Impl {
     Handle type(attr.valid() ? H5Aget_type(attr.get()) : H5I_INVALID_HID, H5Tclose);
     Handle space(attr.valid() ? H5Aget_space(attr.get()) : H5I_INVALID_HID, H5Sclose);
     if (!type.valid() || !space.valid()) damaged(fmt::format("attribute '{}'", name));
-    if (H5Tget_class(type.get()) != H5T_STRING)
-      not_a_trace(fmt::format("root attribute '{}' is not text", name));
+    if (H5Tget_class(type.get()) != H5T_STRING) not_a_trace(fmt::format("root attribute '{}' is not text", name));
     const hssize_t n = H5Sget_simple_extent_npoints(space.get());
     if (n < 0) damaged(fmt::format("attribute '{}'", name));
     std::vector<std::string> values;
@@ -108,8 +105,7 @@ struct TraceReader::Impl {
     if (H5Tis_variable_str(type.get()) > 0) {
       H5Tset_size(mem_type.get(), H5T_VARIABLE);
       std::vector<char*> texts(static_cast<std::size_t>(n), nullptr);
-      if (H5Aread(attr.get(), mem_type.get(), texts.data()) < 0)
-        damaged(fmt::format("attribute '{}'", name));
+      if (H5Aread(attr.get(), mem_type.get(), texts.data()) < 0) damaged(fmt::format("attribute '{}'", name));
       for (char* t : texts) values.emplace_back(t ? t : "");
       H5Dvlen_reclaim(mem_type.get(), space.get(), H5P_DEFAULT, texts.data());
     } else {
@@ -117,8 +113,7 @@ struct TraceReader::Impl {
       H5Tset_size(mem_type.get(), size);
       H5Tset_strpad(mem_type.get(), H5T_STR_NULLPAD);
       std::vector<char> buffer(size * static_cast<std::size_t>(n));
-      if (H5Aread(attr.get(), mem_type.get(), buffer.data()) < 0)
-        damaged(fmt::format("attribute '{}'", name));
+      if (H5Aread(attr.get(), mem_type.get(), buffer.data()) < 0) damaged(fmt::format("attribute '{}'", name));
       for (hssize_t i = 0; i < n; ++i) {
         const char* begin = buffer.data() + static_cast<std::size_t>(i) * size;
         values.emplace_back(begin, std::find(begin, begin + size, '\0'));
@@ -145,8 +140,8 @@ struct TraceReader::Impl {
     const std::string format = read_string(detail::kAttrFormat);
     if (format != detail::kFormat) {
       if (format.rfind("pfc-trace ", 0) == 0)
-        throw UserError("trace file '" + path + "' has format '" + format + "', this pfc reads '" +
-                        detail::kFormat + "'; read it with the pfc version that wrote it");
+        throw UserError("trace file '" + path + "' has format '" + format + "', this pfc reads '" + detail::kFormat +
+                        "'; read it with the pfc version that wrote it");
       not_a_trace("its format attribute is '" + format + "'");
     }
     metadata.case_name = read_string(detail::kAttrCaseName);
@@ -193,8 +188,8 @@ struct TraceReader::Impl {
     headers.reserve(rows.size());
     offsets.reserve(rows.size());
     for (const Row& r : rows) {
-      if (r.seq != headers.size() || (r.kind == 0 && r.version == 0) ||
-          r.payload_offset > payload_extent || r.payload_bytes > payload_extent - r.payload_offset)
+      if (r.seq != headers.size() || (r.kind == 0 && r.version == 0) || r.payload_offset > payload_extent ||
+          r.payload_bytes > payload_extent - r.payload_offset)
         break;
       headers.push_back(detail::header_of(r));
       offsets.push_back(std::uint64_t{r.payload_offset});
@@ -226,8 +221,7 @@ const TraceMetadata& TraceReader::metadata() const { return impl_->metadata; }
 std::size_t TraceReader::size() const { return impl_->headers.size(); }
 
 const protocol::Header& TraceReader::header(std::size_t i) const {
-  PFC_ASSERT(i < impl_->headers.size(), "trace '{}': message {} of {}", impl_->path, i,
-             impl_->headers.size());
+  PFC_ASSERT(i < impl_->headers.size(), "trace '{}': message {} of {}", impl_->path, i, impl_->headers.size());
   return impl_->headers[i];
 }
 
@@ -243,8 +237,7 @@ std::vector<std::byte> TraceReader::payload(std::size_t i) const {
   Handle mem_space(H5Screate_simple(1, &count, nullptr), H5Sclose);
   if (!file_space.valid() || !mem_space.valid() ||
       H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &offset, nullptr, &count, nullptr) < 0 ||
-      H5Dread(m.payload.get(), H5T_NATIVE_UINT8, mem_space.get(), file_space.get(), H5P_DEFAULT,
-              bytes.data()) < 0)
+      H5Dread(m.payload.get(), H5T_NATIVE_UINT8, mem_space.get(), file_space.get(), H5P_DEFAULT, bytes.data()) < 0)
     m.damaged(fmt::format("reading the payload of message {}", i));
   return bytes;
 }
@@ -259,8 +252,7 @@ std::string TraceReader::summary() const {
   line(fmt::format("case        {} (hash {})", md.case_name, md.case_hash));
   line(fmt::format("window      {} s", md.window));
   line("participants");
-  for (std::size_t i = 0; i < md.participants.size(); ++i)
-    line(fmt::format("  {:>3}  {}", i, md.participants[i]));
+  for (std::size_t i = 0; i < md.participants.size(); ++i) line(fmt::format("  {:>3}  {}", i, md.participants[i]));
   line("fields");
   for (std::size_t i = 0; i < md.fields.size(); ++i) line(fmt::format("  {:>3}  {}", i, md.fields[i]));
 
@@ -287,19 +279,17 @@ std::string TraceReader::summary() const {
                      m.rows_in_file - m.headers.size()));
   if (!per_kind.empty()) line("per kind      messages");
   for (const auto& [kind, count] : per_kind)
-    line(fmt::format("  {:<12} {:>8}", protocol::to_string(static_cast<protocol::MessageKind>(kind)),
-                     count));
+    line(fmt::format("  {:<12} {:>8}", protocol::to_string(static_cast<protocol::MessageKind>(kind)), count));
   if (!per_field.empty()) {
     line("per field     messages      payload");
     for (const auto& [field, use] : per_field)
-      line(fmt::format("  {:<12} {:>8} {:>12}", m.field_name(field), use.count,
-                       human_bytes(use.bytes)));
+      line(fmt::format("  {:<12} {:>8} {:>12}", m.field_name(field), use.count, human_bytes(use.bytes)));
   }
   if (sync_points.empty())
     line("sync points none");
   else
-    line(fmt::format("sync points {} .. {} ({} distinct)", *sync_points.begin(),
-                     *sync_points.rbegin(), sync_points.size()));
+    line(fmt::format("sync points {} .. {} ({} distinct)", *sync_points.begin(), *sync_points.rbegin(),
+                     sync_points.size()));
   return out;
 }
 

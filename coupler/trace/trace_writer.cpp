@@ -44,8 +44,7 @@ constexpr std::size_t kMaxPendingRows = 65536;
 
 Handle string_type() {
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  PFC_ASSERT(type.valid() && H5Tset_size(type.get(), H5T_VARIABLE) >= 0 &&
-                 H5Tset_cset(type.get(), H5T_CSET_UTF8) >= 0,
+  PFC_ASSERT(type.valid() && H5Tset_size(type.get(), H5T_VARIABLE) >= 0 && H5Tset_cset(type.get(), H5T_CSET_UTF8) >= 0,
              "cannot create the string type: {}", hdf5_error_text());
   return type;
 }
@@ -57,12 +56,12 @@ struct TraceWriter::Impl {
   Handle file, messages, payload;
   Handle row_type = detail::make_row_type(false);
 
-  std::vector<Row> pending_rows;  // recorded messages whose rows are not in the file yet
-  std::vector<std::byte> staged;  // payload bytes not in the file yet (they follow `written_bytes`)
-  std::uint64_t written_rows = 0;   // rows of /messages in the file
-  std::uint64_t written_bytes = 0;  // bytes of /payload in the file
+  std::vector<Row> pending_rows;                    // recorded messages whose rows are not in the file yet
+  std::vector<std::byte> staged;                    // payload bytes not in the file yet (they follow `written_bytes`)
+  std::uint64_t written_rows = 0;                   // rows of /messages in the file
+  std::uint64_t written_bytes = 0;                  // bytes of /payload in the file
   hsize_t payload_extent = 0, messages_extent = 0;  // the datasets' extents
-  hsize_t payload_reserve = 0;  // the end of the message being recorded in /payload
+  hsize_t payload_reserve = 0;                      // the end of the message being recorded in /payload
 
   bool in_message = false;
   protocol::Header current;            // the message being recorded
@@ -79,8 +78,7 @@ struct TraceWriter::Impl {
 
   void write_attribute(const char* name, hid_t type, hid_t space, const void* data) {
     Handle attr(H5Acreate2(file.get(), name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    if (!attr.valid() || H5Awrite(attr.get(), type, data) < 0)
-      write_failed(std::string("attribute ") + name);
+    if (!attr.valid() || H5Awrite(attr.get(), type, data) < 0) write_failed(std::string("attribute ") + name);
   }
   void write_string(const char* name, const std::string& value) {
     Handle type = string_type();
@@ -108,8 +106,7 @@ struct TraceWriter::Impl {
     if (!space.valid() || !dcpl.valid() || H5Pset_chunk(dcpl.get(), 1, &chunk) < 0 ||
         H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER) < 0)
       write_failed(std::string("dataset ") + name);
-    Handle dataset(H5Dcreate2(file.get(), name, file_type, space.get(), H5P_DEFAULT, dcpl.get(),
-                              H5P_DEFAULT),
+    Handle dataset(H5Dcreate2(file.get(), name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                    H5Dclose);
     if (!dataset.valid()) write_failed(std::string("dataset ") + name);
     return dataset;
@@ -120,8 +117,8 @@ struct TraceWriter::Impl {
   // grow: a large payload comes in 1 MiB pieces, and one extension per message
   // instead of one per piece spares HDF5 metadata work (the reader only looks
   // at payload bytes that rows point to, which are always written before them).
-  void append(const Handle& dataset, hsize_t at, hsize_t count, hid_t mem_type, const void* data,
-              const char* name, hsize_t& extent, hsize_t reserve) {
+  void append(const Handle& dataset, hsize_t at, hsize_t count, hid_t mem_type, const void* data, const char* name,
+              hsize_t& extent, hsize_t reserve) {
     if (count == 0) return;
     const hsize_t end = at + count;
     if (end > extent) {
@@ -156,8 +153,7 @@ struct TraceWriter::Impl {
   }
 };
 
-TraceWriter::TraceWriter(const std::string& path, const TraceMetadata& metadata)
-    : impl_(std::make_unique<Impl>()) {
+TraceWriter::TraceWriter(const std::string& path, const TraceMetadata& metadata) : impl_(std::make_unique<Impl>()) {
   QuietErrors quiet;
   Impl& m = *impl_;
   m.path = path;
@@ -197,8 +193,7 @@ TraceWriter::~TraceWriter() {
   QuietErrors quiet;
   Impl& m = *impl_;
   if (m.in_message)
-    spdlog::warn("trace '{}': message {} was not finished; it is not in the trace", m.path,
-                 m.recorded_messages);
+    spdlog::warn("trace '{}': message {} was not finished; it is not in the trace", m.path, m.recorded_messages);
   try {
     m.write_rows();
     // An unfinished message may have left /payload reserved beyond its bytes.
@@ -211,14 +206,13 @@ TraceWriter::~TraceWriter() {
   m.messages.close();
   m.payload.close();
   if (!m.file.close())
-    spdlog::error("trace '{}': closing the file failed ({}); the trace may end at the last window",
-                  m.path, hdf5_error_text());
+    spdlog::error("trace '{}': closing the file failed ({}); the trace may end at the last window", m.path,
+                  hdf5_error_text());
 }
 
 void TraceWriter::begin_message(const protocol::Header& header) {
   Impl& m = *impl_;
-  PFC_ASSERT(!m.in_message, "trace '{}': begin_message while message {} is unfinished", m.path,
-             m.recorded_messages);
+  PFC_ASSERT(!m.in_message, "trace '{}': begin_message while message {} is unfinished", m.path, m.recorded_messages);
   m.current = header;
   m.current_offset = m.written_bytes + m.staged.size();
   m.payload_reserve = m.current_offset + header.payload_bytes;
@@ -230,8 +224,8 @@ void TraceWriter::append_payload(const void* data, std::size_t bytes) {
   Impl& m = *impl_;
   PFC_ASSERT(m.in_message, "trace '{}': append_payload outside a message", m.path);
   PFC_ASSERT(m.current_appended + bytes <= m.current.payload_bytes,
-             "trace '{}': message {} gets more payload ({} + {} bytes) than its header says ({})",
-             m.path, m.recorded_messages, m.current_appended, bytes, m.current.payload_bytes);
+             "trace '{}': message {} gets more payload ({} + {} bytes) than its header says ({})", m.path,
+             m.recorded_messages, m.current_appended, bytes, m.current.payload_bytes);
   if (bytes == 0) return;
   PFC_ASSERT(data != nullptr, "trace '{}': null payload of {} bytes", m.path, bytes);
   QuietErrors quiet;
@@ -250,8 +244,8 @@ void TraceWriter::end_message() {
   Impl& m = *impl_;
   PFC_ASSERT(m.in_message, "trace '{}': end_message outside a message", m.path);
   PFC_ASSERT(m.current_appended == m.current.payload_bytes,
-             "trace '{}': message {} ended after {} payload bytes, its header says {}", m.path,
-             m.recorded_messages, m.current_appended, m.current.payload_bytes);
+             "trace '{}': message {} ended after {} payload bytes, its header says {}", m.path, m.recorded_messages,
+             m.current_appended, m.current.payload_bytes);
   m.in_message = false;
   m.pending_rows.push_back(detail::make_row(m.current, m.recorded_messages, m.current_offset));
   ++m.recorded_messages;

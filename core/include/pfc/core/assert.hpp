@@ -5,12 +5,10 @@
 #include <fmt/format.h>
 
 namespace pfc::detail {
-[[noreturn]] void assertion_failed(const char* condition, const char* file, int line,
-                                   const std::string& context);
+[[noreturn]] void assertion_failed(const char* condition, const char* file, int line, const std::string& context);
 }
 
-#define PFC_ASSERT(cond, ...)                                                        \
-  do {                                                                               \
-    if (!(cond))                                                                     \
-      ::pfc::detail::assertion_failed(#cond, __FILE__, __LINE__, fmt::format(__VA_ARGS__)); \
+#define PFC_ASSERT(cond, ...)                                                                          \
+  do {                                                                                                 \
+    if (!(cond)) ::pfc::detail::assertion_failed(#cond, __FILE__, __LINE__, fmt::format(__VA_ARGS__)); \
   } while (0)
