@@ -888,10 +888,29 @@ std::string read_bytes(const std::string& path, const char* what) {
   return bytes.str();
 }
 
+// Counts the YAML documents of `bytes` by their '---' separators: yaml-cpp 0.7's
+// LoadAll never returns on some malformed input (e.g. `"a",`, found by
+// fuzz_case_config), so the file is parsed once with Load and the separators are
+// counted on the text.
+std::size_t document_separators_after_content(const std::string& bytes) {
+  std::istringstream in(bytes);
+  std::string line;
+  bool content = false;
+  std::size_t separators = 0;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const bool separator = line == "---" || line.rfind("--- ", 0) == 0;
+    if (separator && content) ++separators;
+    const auto first = line.find_first_not_of(" \t");
+    if (!separator && first != std::string::npos && line[first] != '#' && line[first] != '%') content = true;
+  }
+  return separators;
+}
+
 YAML::Node parse(const std::string& bytes, const std::string& path) {
-  std::vector<YAML::Node> documents;
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(bytes);
+    document = YAML::Load(bytes);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line;
     const int column = e.mark.is_null() ? 0 : e.mark.column;
@@ -899,15 +918,15 @@ YAML::Node parse(const std::string& bytes, const std::string& path) {
                                 "matching quotes and brackets)",
                                 path, line + 1, column + 1, e.msg));
   }
-  if (documents.size() > 1)
+  if (const std::size_t more = document_separators_after_content(bytes); more > 0)
     throw UserError(fmt::format("{}:1:1: (top level): the file holds {} YAML documents; a case file is one "
                                 "document: remove the '---' separators",
-                                path, documents.size()));
-  if (documents.empty() || documents[0].IsNull())
+                                path, more + 1));
+  if (!document || document.IsNull())
     throw UserError(fmt::format("{}:1:1: (top level): the file is empty; write a case: pfc_case: 1, time, "
                                 "participants (see docs/case-file.md)",
                                 path));
-  return documents[0];
+  return document;
 }
 
 }  // namespace

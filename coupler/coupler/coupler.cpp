@@ -110,6 +110,8 @@ struct Coupler::State {
   trace::TraceRecorder* trace;  // null: tracing off
   const LivenessCheck& alive;
   const std::atomic<int>* stop_signal = nullptr;
+  // Called while the coupler waits (for the progress display): whom it awaits, since when.
+  std::function<void(int watch, Clock::time_point since)> on_wait;
   std::size_t n = 0;
 
   std::vector<Clock::time_point> last_heard;
@@ -215,6 +217,7 @@ struct Coupler::State {
   // counts (-1: everyone who has not said hello yet), `limit` the silence allowed.
   template <class Done>
   void pump(Done done, int watch, std::chrono::milliseconds limit, const std::string& timeout_advice) {
+    const auto wait_began = Clock::now();
     while (!done()) {
       int p = -1;
       transport::HubMessage message;
@@ -232,6 +235,7 @@ struct Coupler::State {
         continue;
       }
       check_liveness();
+      if (on_wait) on_wait(watch, wait_began);
       if (stop_signal && *stop_signal != 0)
         fail(fmt::format("the coupler was stopped by signal {} {} while it was waiting for {} (a job launcher sends "
                          "it when another process of the job ended; its messages name that process)",
@@ -371,6 +375,23 @@ RunSummary Coupler::run() {
   if (trace_) recorder = std::make_unique<trace::TraceRecorder>(*trace_);
   State s(config_, hub_, recorder.get(), alive_);
   s.stop_signal = stop_signal_;
+  const auto since_start = [&](Clock::time_point t) { return std::chrono::duration<double>(t - started).count(); };
+  const auto num_windows = static_cast<std::uint64_t>(config_.num_windows);
+  if (progress_)
+    s.on_wait = [&](int watch, Clock::time_point since) {
+      Progress pr;
+      const bool running = s.current != protocol::kNoSyncPoint;
+      pr.windows_done = running ? s.current : (s.shutting_down ? num_windows : 0);
+      pr.windows_total = num_windows;
+      pr.time = running ? s.current_time : (s.shutting_down ? config_.end_time : 0);
+      pr.end_time = config_.end_time;
+      pr.wall_seconds = since_start(Clock::now());
+      pr.bytes_exchanged = s.summary.bytes_exchanged;
+      pr.waiting = true;
+      pr.waiting_for = watch >= 0 ? s.name(static_cast<std::size_t>(watch)) : "";
+      pr.waiting_since = since_start(since);
+      progress_(pr);
+    };
   const auto scheme = scheduler::make_coupling_scheme(config_);
   s.plans = plan_participants(config_, *scheme);
   const auto& plans = s.plans;
@@ -431,7 +452,7 @@ RunSummary Coupler::run() {
       pr.time = sp.time + config_.window;
       pr.end_time = config_.end_time;
       pr.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
-      pr.bytes_forwarded = s.summary.bytes_exchanged;
+      pr.bytes_exchanged = s.summary.bytes_exchanged;
       progress_(pr);
     }
   }

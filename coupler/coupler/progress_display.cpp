@@ -51,7 +51,7 @@ std::string ProgressDisplay::line(const Progress& p) const {
   const std::uint64_t windows = p.windows_done - first_windows_;
   if (have_first_window_ && windows > 0 && span > 0) {
     const double rate = double(windows) / span;
-    const double bytes = double(p.bytes_forwarded - first_bytes_);
+    const double bytes = double(p.bytes_exchanged - first_bytes_);
     text += fmt::format("{:.1f} windows/s  {:.1f} MB/s  elapsed {}  left {}", rate, bytes / span / 1e6,
                         clock_text(p.wall_seconds), clock_text(double(p.windows_total - p.windows_done) / rate));
   } else {
@@ -70,7 +70,7 @@ void ProgressDisplay::update(const Progress& p) {
     have_first_window_ = true;
     first_windows_ = p.windows_done;
     first_wall_ = p.wall_seconds;
-    first_bytes_ = p.bytes_forwarded;
+    first_bytes_ = p.bytes_exchanged;
   }
   const double fraction = p.windows_total ? double(p.windows_done) / double(p.windows_total) : 1.0;
   const bool last = p.windows_done == p.windows_total && !p.waiting;

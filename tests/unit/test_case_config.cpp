@@ -332,6 +332,22 @@ TEST_F(CaseConfigFile, EmptyFile) {
   EXPECT_THAT(message, HasSubstr(at(1, 1) + "(top level): the file is empty; write a case"));
 }
 
+TEST_F(CaseConfigFile, TwoDocumentsAreRefused) {
+  const auto message = error_of(std::string(kValidCase) + "---\npfc_case: 1\n");
+  EXPECT_THAT(message, HasSubstr(at(1, 1) + "(top level): the file holds 2 YAML documents"));
+  EXPECT_THAT(message, HasSubstr("remove the '---' separators"));
+}
+
+TEST_F(CaseConfigFile, LeadingDocumentMarkerIsOneDocument) {
+  EXPECT_NO_THROW(load("---\n" + std::string(kValidCase)));
+}
+
+// yaml-cpp 0.7's LoadAll never returned on this input (found by fuzz_case_config).
+TEST_F(CaseConfigFile, ScalarWithTrailingCommaEndsAsAUserError) {
+  const auto message = error_of("\"a\",");
+  EXPECT_THAT(message, HasSubstr(case_path() + ":"));
+}
+
 TEST_F(CaseConfigFile, TopLevelNotAMapping) {
   const auto message = error_of("- a\n- b\n");
   EXPECT_THAT(message, HasSubstr(at(1, 1) + "(top level): a list is not a mapping; expected a mapping with keys "

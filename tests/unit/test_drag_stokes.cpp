@@ -18,7 +18,7 @@ TEST(DragLawStokes, HandComputedValue) {
   //   Ksl = 3 pi mu d = 3 * 3.141593 * 1e-3 * 1e-3 = 9.424778e-6 N s/m
   const DragInput in{1.0, 1e-3, 1000.0, 1e-3, 0.01};
   EXPECT_NEAR(law->ksl(in), 9.424778e-6, kRel * 9.424778e-6);
-  // The settling case of shared/notes/validation.md, d = 100 um, mu = 1e-4 Pa s:
+  // The settling case of cases/settling_sphere/README.md (CFDEMcoupling's settling test), d = 100 um, mu = 1e-4 Pa s:
   //   Ksl = 3 pi 1e-4 1e-4 = 9.424778e-8 N s/m
   const DragInput settling{1.0, 100e-6, 10.0, 1e-4, 0.16};
   EXPECT_NEAR(law->ksl(settling), 9.424778e-8, kRel * 9.424778e-8);

@@ -42,7 +42,7 @@ std::map<std::string, Row> table_from_fields_md() {
   return rows;
 }
 
-// The shape as fields.md writes it, from the header's layout rule.
+// The shape as protocols/fields.md writes it, from the header's layout rule.
 std::string shape_of(const fields::FieldSpec& f) {
   switch (f.layout) {
     case fields::Layout::particle_rows:

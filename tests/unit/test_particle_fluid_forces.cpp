@@ -1,6 +1,6 @@
 // Particle-fluid forces besides the drag law (fluid_adapter/models/src/particle_fluid.cpp,
 // drag_law.cpp): pressure-gradient force (paper eq. 7), the beta <-> Ksl
-// conversion (eq. 8), and the Ergun packed bed of shared/notes/validation.md.
+// conversion (eq. 8), and the Ergun packed bed of cases/ergun_bed/README.md.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -74,7 +74,7 @@ TEST(ParticleFluidBeta, ConversionOfPaperEquation8) {
 }
 
 TEST(ParticleFluidErgunBed, PressureDropOfTheValidationNotes) {
-  // shared/notes/validation.md, CFDEMcoupling's ErgunTest: d = 1 mm, gas rho = 10, mu = 1.5e-3,
+  // cases/ergun_bed/README.md, CFDEMcoupling's ErgunTest: d = 1 mm, gas rho = 10, mu = 1.5e-3,
   // eps = 0.4513, L = 0.0156 m; dP = 23.0, 115.1, 230.5 Pa at U = 0.002, 0.01, 0.02 m/s.
   // Fixed bed, model A: 0 = -eps grad p - n Ksl u, n = (1 - eps) / V_p, u = U / eps:
   //   dP = L (1 - eps) Ksl U / (V_p eps^2) = L beta U / eps^2.

@@ -1,5 +1,5 @@
 // Single-particle settling (terminal_velocity, fluid_adapter/models/src/particle_fluid.cpp)
-// against shared/notes/validation.md and over Re 0.1 - 1000 for every law.
+// against the analytic terminal velocities of cases/settling_sphere/README.md and over Re 0.1 - 1000 for every law.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

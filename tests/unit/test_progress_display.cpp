@@ -50,7 +50,7 @@ Progress waiting_for(const std::string& name, double since, double now, std::uin
 Progress window_done(std::uint64_t done, double now, std::uint64_t bytes = 0) {
   Progress p = waiting_for("", 0, now, done);
   p.waiting = false;
-  p.bytes_forwarded = bytes;
+  p.bytes_exchanged = bytes;
   return p;
 }
 

@@ -22,7 +22,7 @@ struct Progress {
   double time = 0;          // simulated [s]
   double end_time = 0;      // [s]
   double wall_seconds = 0;  // since the coupler started
-  std::uint64_t bytes_forwarded = 0;
+  std::uint64_t bytes_exchanged = 0;
   // While the coupler waits: the participant it waits for ("" while it waits for
   // every participant to connect) and the wall_seconds at which that wait began.
   bool waiting = false;

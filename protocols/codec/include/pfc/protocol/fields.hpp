@@ -3,7 +3,7 @@
 // produces and consumes it, the shape of its array and the meaning of each
 // column, by name. Every participant spells field names and column indices
 // through this header; tests/unit/test_fields_spec.cpp holds it and
-// fields.md together.
+// protocols/fields.md together.
 //
 // Header-only, plain C++17 and no dependency, so that OpenFOAM code
 // (pfcFluidFoam, built with OpenFOAM's flags) includes it as any other.
@@ -18,7 +18,7 @@
 
 namespace pfc::protocol::fields {
 
-// How a field's array is shaped (the "shape" column of fields.md).
+// How a field's array is shaped (the "shape" column of protocols/fields.md).
 enum class Layout {
   particle_rows,  // [N, width]: one row per particle, in the row order of particle_state
   tag_list,       // [M]: particle tags (f64); M may be 0
@@ -27,7 +27,7 @@ enum class Layout {
 
 // Each field: its wire name, producer and consumers (roles), layout, and an
 // enum of its columns in order, whose last entry `width` is their number.
-// `columns` names them as fields.md does.
+// `columns` names them as protocols/fields.md does.
 
 struct ParticleState {
   static constexpr const char* name = "particle_state";
@@ -108,7 +108,7 @@ constexpr FieldSpec spec_of() {
   return {Field::name, Field::producer, Field::consumers, Field::layout, Field::width, Field::columns};
 }
 
-// Every field of fields.md, in its order. A new field goes here and there.
+// Every field of protocols/fields.md, in its order. A new field goes here and there.
 inline constexpr FieldSpec kAll[] = {
     spec_of<ParticleState>(),  spec_of<ParticleForces>(), spec_of<ParticleDragImplicit>(),
     spec_of<ParticleRemovals>(), spec_of<BodyKinematics>(), spec_of<BodyTraction>(),
