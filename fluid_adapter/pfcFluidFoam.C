@@ -114,6 +114,7 @@ int main(int argc, char *argv[])
     #include "createFields.H"
 
     std::unique_ptr<pfc::client::Participant> participant;
+    int exitCode = pfc::exit_code::kSuccess;
     // OpenFOAM's fatal errors become exceptions, so the coupler is told why.
     FatalError.throwExceptions();
     FatalIOError.throwExceptions();
@@ -270,13 +271,12 @@ int main(int argc, char *argv[])
         }
         runTime.writeNow();
         Info<< "End\n" << endl;
-        return pfc::exit_code::kSuccess;
     }
     // OpenFOAM's fatal errors come from the case's dictionaries, mesh and
     // fields: user errors (pfc/core/exit_codes.hpp).
     catch (const Foam::error& e)
     {
-        return reportFailure
+        exitCode = reportFailure
         (
             participant.get(),
             fmt::format("OpenFOAM stopped: {}", e.message().c_str()),
@@ -287,21 +287,28 @@ int main(int argc, char *argv[])
     {
         // The coupler ended the run and says why in its own output.
         std::fprintf(stderr, "pfcFluidFoam: %s\n", e.what());
-        return pfc::exit_code::kRunStopped;
+        exitCode = pfc::exit_code::kRunStopped;
     }
     catch (const pfc::UserError& e)
     {
-        return reportFailure(participant.get(), e.what(), pfc::exit_code::kUserError);
+        exitCode = reportFailure(participant.get(), e.what(), pfc::exit_code::kUserError);
     }
     catch (const std::exception& e)
     {
         // A bug, or a malformed message (pfc::client::MalformedMessage, which
         // the client library has reported already: fail() sends once).
-        return reportFailure
+        exitCode = reportFailure
         (
             participant.get(),
             fmt::format("internal error (a bug of pfcFluidFoam; please report it): {}", e.what()),
             pfc::exit_code::kInternalError
         );
     }
+    // A return from main would destroy argList, whose parallel-run control
+    // ends the process with UPstream::exit(0) whatever main returned: end it
+    // here with this run's code, once the connection is closed (so that the
+    // last message to the coupler leaves).
+    participant.reset();
+    Foam::UPstream::exit(exitCode);
+    return exitCode;
 }

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -82,15 +83,22 @@ class FakeCoupler {
     send_frame(to, bytes.data(), bytes.size());
   }
   // Waits for the hello of `name` and welcomes it as participant 0 of a run
-  // of three windows; peer "dem" (index 1) sends it field 0 in each window.
-  pfc::protocol::Hello welcome(const std::string& name) {
-    const auto hello = receive();
+  // of three windows of 1 ms; peer "dem" (index 1) sends it particle_state in
+  // each window, and it sends `offers` to "dem".
+  pfc::protocol::Hello welcome(const std::string& name, std::vector<std::string> offers = {},
+                               std::chrono::milliseconds timeout = 10s) {
+    const auto hello = receive(timeout);
     EXPECT_TRUE(hello && hello->header.kind == MessageKind::hello) << "no hello from " << name;
     if (!hello) return {};
     const auto said = pfc::protocol::decode_hello(text_of(*hello));
     pfc::protocol::Welcome w;
     w.participant_index = 0;
     w.fields = {{"particle_state", 0}};
+    for (const auto& field : offers) {
+      const auto id = static_cast<std::uint32_t>(w.fields.size());
+      w.fields.push_back({field, id});
+      w.outputs.push_back({id, {1}});
+    }
     w.window = 1e-3;
     w.end_time = 3e-3;
     w.num_windows = 3;
@@ -264,23 +272,26 @@ struct Child {
   fs::path output;
 };
 
-Child start_dummy(const FakeCoupler& coupler, const fs::path& dir) {
-  const std::string exe = std::string(PFC_BIN_DIR) + "/pfc-dummy";
+// Starts program `exe` of PFC_BIN_DIR as participant "fluid" of `coupler`,
+// with its output in dir/<exe>.out.
+Child start_program(const FakeCoupler& coupler, const fs::path& dir, const std::string& program,
+                    std::vector<std::string> args, std::vector<std::string> env = {}) {
+  const std::string exe = std::string(PFC_BIN_DIR) + "/" + program;
   Child c;
-  c.output = dir / "dummy.out";
+  c.output = dir / (program + ".out");
   if (!fs::exists(exe)) {
-    ADD_FAILURE() << exe << " is missing: build the target pfc-dummy";
+    ADD_FAILURE() << exe << " is missing: build the target " << program;
     return c;
   }
   // Everything the child needs is prepared before fork(): this process has
   // ZeroMQ's threads, the child only execs.
-  std::vector<std::string> env{"PFC_PARTICIPANT=fluid", "PFC_TRANSPORT=zmq", "PFC_ENDPOINT=" + coupler.endpoint()};
+  env.insert(env.end(), {"PFC_PARTICIPANT=fluid", "PFC_TRANSPORT=zmq", "PFC_ENDPOINT=" + coupler.endpoint()});
   for (char** e = environ; *e; ++e)
     if (std::strncmp(*e, "PFC_", 4) != 0) env.emplace_back(*e);
   std::vector<char*> envp;
   for (auto& e : env) envp.push_back(e.data());
   envp.push_back(nullptr);
-  std::vector<std::string> args{exe, "--role", "fluid", "--needs", "particle_state"};
+  args.insert(args.begin(), exe);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -294,6 +305,10 @@ Child start_dummy(const FakeCoupler& coupler, const fs::path& dir) {
   }
   ::close(out);
   return c;
+}
+
+Child start_dummy(const FakeCoupler& coupler, const fs::path& dir) {
+  return start_program(coupler, dir, "pfc-dummy", {"--role", "fluid", "--needs", "particle_state"});
 }
 
 // The exit code, or -1 if it had not ended within `timeout` (then it is killed).
@@ -346,5 +361,39 @@ TEST(ParticipantErrors, DummyStoppedByTheCouplerExitsWithTheRunStoppedCode) {
   coupler.welcome("fluid");
   coupler.send("fluid", MessageKind::error, "participant 'dem' reported an error");
   EXPECT_EQ(exit_code_of(dummy), pfc::exit_code::kRunStopped) << read_file(dummy.output);
+  fs::remove_all(dir);
+}
+
+// pfcFluidFoam, which once ended in std::terminate here: the real OpenFOAM
+// application on the settling_sphere case's fluid, meshed with blockMesh.
+TEST(ParticipantErrors, PfcFluidFoamReportsAMalformedFrameAndExitsWithTheInternalErrorCode) {
+  if (!fs::exists(std::string(PFC_BIN_DIR) + "/pfcFluidFoam")) {
+    if (std::getenv("CI")) FAIL() << "pfcFluidFoam is not built (OpenFOAM not found)";
+    GTEST_SKIP() << "pfcFluidFoam is not built (OpenFOAM not found)";
+  }
+  const auto dir = fresh_dir("malformed-fluid");
+  fs::copy(fs::path(PFC_SOURCE_DIR) / "cases" / "settling_sphere" / "fluid", dir / "fluid",
+           fs::copy_options::recursive);
+  const std::string mesh = "WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam} blockMesh -case " +
+                           (dir / "fluid").string() + " > " + (dir / "blockMesh.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(mesh.c_str()), 0) << "blockMesh failed, see " << (dir / "blockMesh.log");
+  FakeCoupler coupler(dir);
+  const Child fluid = start_program(coupler, dir, "pfcFluidFoam", {"-case", (dir / "fluid").string()},
+                                    {"WM_PROJECT_DIR=/usr/share/openfoam"});
+  ASSERT_GT(fluid.pid, 0);
+  const auto hello = coupler.welcome("fluid", {"particle_forces"}, 60s);
+  ASSERT_EQ(hello.name, "fluid") << read_file(fluid.output);
+  coupler.send_corrupted_header("fluid");
+  const auto report = coupler.receive(30s);
+  ASSERT_TRUE(report.has_value()) << read_file(fluid.output);
+  EXPECT_EQ(report->header.kind, MessageKind::error);
+  EXPECT_NE(text_of(*report).find("participant 'fluid' received a malformed message while waiting for window 0"),
+            std::string::npos)
+      << text_of(*report);
+  EXPECT_EQ(exit_code_of(fluid, 60s), pfc::exit_code::kInternalError) << read_file(fluid.output);
+  EXPECT_NE(read_file(fluid.output).find("pfcFluidFoam: internal error (a bug of pfcFluidFoam; please report it): "
+                                         "participant 'fluid' received a malformed message"),
+            std::string::npos)
+      << read_file(fluid.output);
   fs::remove_all(dir);
 }
