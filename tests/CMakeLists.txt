@@ -6,6 +6,11 @@ file(GLOB PFC_UNIT_TESTS CONFIGURE_DEPENDS unit/test_*.cpp)
 add_executable(pfc_unit_tests ${PFC_UNIT_TESTS})
 target_link_libraries(pfc_unit_tests PRIVATE pfc_coupler pfc_client pfc_particle_fluid GTest::gtest_main GTest::gmock)
 target_compile_definitions(pfc_unit_tests PRIVATE ${PFC_TEST_DEFINITIONS})
+# Some unit tests start pfc-dummy (and pfcFluidFoam, when built) as real processes.
+add_dependencies(pfc_unit_tests pfc-dummy)
+if(TARGET pfcFluidFoam)
+  add_dependencies(pfc_unit_tests pfcFluidFoam)
+endif()
 gtest_discover_tests(pfc_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # Integration tests: real coupler, real transports, test participants.

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/transport/launch.hpp"
 #include "pfc/transport/mpi_settings.hpp"
@@ -150,7 +151,8 @@ int launch_mpi(const LaunchRequest& request) {
                      text.substr(text.size() > 600 ? text.size() - 600 : 0).c_str());
     }
   }
-  return code;
+  // mpirun's own code says only that some program failed; pfc's messages above say which.
+  return code == 0 ? exit_code::kSuccess : exit_code::kRunStopped;
 }
 
 }  // namespace pfc::transport

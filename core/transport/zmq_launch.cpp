@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/transport/child_processes.hpp"
 #include "pfc/transport/frame_memory.hpp"
@@ -49,14 +50,14 @@ int launch_zmq(const LaunchRequest& request) {
 
   if (request.run_coupler(*hub, [&](int i) { return children.ended(i); })) {
     children.stop_all(10.0);
-    int status = 0;
+    int status = exit_code::kSuccess;
     for (std::size_t i = 0; i < config.participants.size(); ++i) {
       const int code = children.exit_code(static_cast<int>(i));
       if (code != 0) {
         std::fprintf(stderr, "pfc: participant '%s' exited with code %d after the run; its log %s ends with:\n%s",
                      config.participants[i].name.c_str(), code, children.log_file(static_cast<int>(i)).c_str(),
                      children.log_tail(static_cast<int>(i), 10).c_str());
-        status = 1;
+        status = exit_code::kRunStopped;
       }
     }
     return status;
@@ -68,7 +69,7 @@ int launch_zmq(const LaunchRequest& request) {
       std::fprintf(stderr, "  %s (log %s):\n%s", config.participants[i].name.c_str(),
                    children.log_file(static_cast<int>(i)).c_str(), tail.c_str());
   }
-  return 1;
+  return exit_code::kRunStopped;
 }
 
 }  // namespace pfc::transport
