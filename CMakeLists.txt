@@ -59,6 +59,8 @@ if(PFC_FUZZ_ONLY)
   add_link_options(-fsanitize=address,undefined)
   add_subdirectory(protocols/codec EXCLUDE_FROM_ALL)
   add_subdirectory(core EXCLUDE_FROM_ALL)
+  add_subdirectory(trace EXCLUDE_FROM_ALL)
+  add_subdirectory(client EXCLUDE_FROM_ALL)
   add_subdirectory(coupler EXCLUDE_FROM_ALL)
   add_subdirectory(tests/fuzz)
   return()
@@ -66,7 +68,9 @@ endif()
 
 add_subdirectory(protocols/codec)
 add_subdirectory(core)
-add_subdirectory(coupler)
+add_subdirectory(trace)   # the HDF5 trace (coupler, pfc trace, replay)
+add_subdirectory(client)  # the library every participant links
+add_subdirectory(coupler) # the pfc program: scheduler, coupler loop, pfc run
 add_subdirectory(fluid_adapter/models)
 add_subdirectory(test_participants)
 add_subdirectory(replay)  # pfc-replay: plays one participant of a recorded run from its trace

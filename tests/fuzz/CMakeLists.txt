@@ -9,14 +9,14 @@ foreach(src ${PFC_FUZZ_SOURCES})
   target_link_libraries(pfc_fuzz_${name} PRIVATE pfc_trace)
   target_link_options(pfc_fuzz_${name} PRIVATE -fsanitize=fuzzer)
   # The trace fuzzer writes files in the trace's own layout (private to pfc_trace).
-  target_include_directories(pfc_fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/coupler/trace)
+  target_include_directories(pfc_fuzz_${name} PRIVATE ${CMAKE_SOURCE_DIR}/trace/src)
 endforeach()
 
 # Seed corpus: valid inputs of every target, made by the real codec, transport
 # framing, trace layout and the project's case files, into corpus/<name>/.
 add_executable(pfc_fuzz_seeds make_seeds.cpp)
 target_link_libraries(pfc_fuzz_seeds PRIVATE pfc_trace)
-target_include_directories(pfc_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR}/coupler/trace)
+target_include_directories(pfc_fuzz_seeds PRIVATE ${CMAKE_SOURCE_DIR}/trace/src)
 file(GLOB_RECURSE PFC_FUZZ_CASE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/*.yaml)
 set(stamp ${CMAKE_BINARY_DIR}/corpus/.made)
 add_custom_command(OUTPUT ${stamp}

@@ -1,4 +1,4 @@
-// libFuzzer target: the trace reader (coupler/trace/trace_reader.cpp) on what
+// libFuzzer target: the trace reader (trace/src/trace_reader.cpp) on what
 // it decodes from a trace: the root attributes (format, case, window,
 // participants, fields), the rows of /messages and the extent of /payload.
 // Each input is written as an HDF5 file in the trace layout (trace_layout.hpp)

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "../../coupler/trace/trace_layout.hpp"  // internal to pfc_trace: the format name
+#include "../../trace/src/trace_layout.hpp"  // internal to pfc_trace: the format name
 #include "pfc/models/drag_law.hpp"
 #include "pfc/protocol/header.hpp"
 #include "pfc/scheduler/coupling_scheme.hpp"
