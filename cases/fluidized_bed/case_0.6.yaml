@@ -34,7 +34,8 @@ participants:
   - name: dem
     role: dem
     executable: ${pfc_bin}/pfc-liggghts
-    args: [--script, in.liggghts, --log, log_0.6.liggghts, --screen, screen_0.6.liggghts]
+    args: [--script, in.liggghts, --log, log_0.6.liggghts, --screen, screen_0.6.liggghts,
+           --timings, pfc-liggghts-timings_0.6.csv]
     working_directory: dem
     env: ["PFC_DEM_TAG=_0.6"]
     dt: 5.0e-6

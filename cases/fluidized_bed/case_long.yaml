@@ -31,7 +31,8 @@ participants:
   - name: dem
     role: dem
     executable: ${pfc_bin}/pfc-liggghts
-    args: [--script, in.liggghts, --log, log_long.liggghts, --screen, screen_long.liggghts]
+    args: [--script, in.liggghts, --log, log_long.liggghts, --screen, screen_long.liggghts,
+           --timings, pfc-liggghts-timings_long.csv]
     working_directory: dem
     env: ["PFC_DEM_TAG=_long"]
     dt: 5.0e-6
