@@ -10,7 +10,10 @@
 #include <fstream>
 #include <initializer_list>
 #include <regex>
+#include <sstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace pfc::test {
 
@@ -57,6 +60,106 @@ inline fs::path copy_case_inputs(const std::string& name, const std::string& tag
   for (const char* f : {"couplingProperties", "g", "transportProperties"})
     fs::copy_file(src / "fluid" / "constant" / f, dir / "fluid" / "constant" / f);
   return dir;
+}
+
+// A table of numbers read from a run's output, its columns found by the names of
+// its header line. Reading throws std::runtime_error naming the file when it is
+// missing, has no header, or holds a row that is not a full row of numbers: an
+// output that is not there must fail the test, not read as zeros.
+struct Table {
+  fs::path file;
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+
+  std::size_t index(const std::string& name) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return i;
+    std::string all;
+    for (const auto& n : names) all += " " + n;
+    throw std::runtime_error(file.string() + ": no column '" + name + "' (columns:" + all + ")");
+  }
+  std::vector<double> column(const std::string& name) const {
+    const std::size_t c = index(name);
+    std::vector<double> v;
+    for (const auto& r : rows) v.push_back(r[c]);
+    return v;
+  }
+};
+
+namespace detail {
+inline double parse_number(const std::string& text, const fs::path& file, std::size_t line) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    throw std::runtime_error(file.string() + ":" + std::to_string(line) + ": '" + text + "' is not a number");
+  return v;
+}
+
+inline std::ifstream open_output(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + " does not exist or cannot be read: the run wrote no such output");
+  return in;
+}
+}  // namespace detail
+
+// A comma separated file whose first line names the columns (monitors.csv).
+inline Table read_csv(const fs::path& file) {
+  Table t;
+  t.file = file;
+  auto in = detail::open_output(file);
+  std::string line;
+  if (!std::getline(in, line) || line.empty()) throw std::runtime_error(file.string() + ": no header line");
+  std::stringstream header(line);
+  for (std::string c; std::getline(header, c, ',');) t.names.push_back(c);
+  for (std::size_t n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::vector<double> row;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) row.push_back(detail::parse_number(c, file, n));
+    if (row.size() != t.names.size())
+      throw std::runtime_error(file.string() + ":" + std::to_string(n) + ": " + std::to_string(row.size()) +
+                               " values, the header names " + std::to_string(t.names.size()));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+// A file of LIGGGHTS' `fix print ... title "# name[unit] name[unit] ..."`: blank
+// separated numbers under a title line that names each column, a unit in
+// brackets after the name (the unit may hold blanks: "p_z[kg m/s]").
+inline Table read_print_file(const fs::path& file) {
+  Table t;
+  t.file = file;
+  auto in = detail::open_output(file);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    if (line[0] == '#') {
+      if (!t.names.empty()) continue;  // a later comment
+      const std::regex name(R"(([^\s\[#]+)(\[[^\]]*\])?)");
+      for (auto it = std::sregex_iterator(line.begin(), line.end(), name); it != std::sregex_iterator(); ++it)
+        t.names.push_back((*it)[1].str());
+      continue;
+    }
+    if (t.names.empty()) throw std::runtime_error(file.string() + ": no title line naming the columns before line " +
+                                                  std::to_string(n));
+    std::vector<double> row;
+    std::istringstream ss(line);
+    for (std::string c; ss >> c;) row.push_back(detail::parse_number(c, file, n));
+    if (row.size() != t.names.size())
+      throw std::runtime_error(file.string() + ":" + std::to_string(n) + ": " + std::to_string(row.size()) +
+                               " values, the title names " + std::to_string(t.names.size()));
+    t.rows.push_back(std::move(row));
+  }
+  if (t.names.empty()) throw std::runtime_error(file.string() + ": no title line naming the columns");
+  return t;
 }
 
 struct PfcRun {

@@ -7,8 +7,8 @@
 //    dP* = (dP - rho_f g H) / (N (rho_p - rho_f) V_p g / A), averages to 1.0 within
 //    0.15 over the second half (the paper's Fig. 3);
 //  - no particle leaves the mesh, and Newton's third law holds to 1e-10 in every window;
-//  - the first window, the packed bed at 3 U_mf, carries the Beetstra fixed-bed
-//    pressure drop of its packing within 5%;
+//  - window 1, the packed bed at 3 U_mf, carries the Beetstra fixed-bed pressure drop
+//    of its packing within 5% (window 0 also accelerates the gas from rest);
 //  - the gas pays what the particles get: the fluid force on all particles (as LIGGGHTS
 //    applies it, dem/bed.txt) equals dP A - rho_f g H A within 2% of the bed weight on
 //    average over the second half (the gas's own inertia and wall shear are < 0.1%).
@@ -30,49 +30,9 @@
 
 namespace fs = std::filesystem;
 using pfc::test::read_file;
+using pfc::test::Table;
 
 namespace {
-
-// A table of numbers with a header line: comma separated with named columns
-// (monitors.csv), or blank separated with '#' comment lines (dem/bed.txt).
-struct Table {
-  std::vector<std::string> names;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
-
-Table read_monitors(const fs::path& p) {
-  Table m;
-  std::ifstream in(p);
-  std::string line;
-  if (!std::getline(in, line)) return m;
-  std::stringstream header(line);
-  for (std::string c; std::getline(header, c, ',');) m.names.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) row.push_back(std::stod(c));
-    if (row.size() == m.names.size()) m.rows.push_back(row);
-  }
-  return m;
-}
-
-Table read_columns(const fs::path& p) {
-  Table t;
-  std::ifstream in(p);
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    std::vector<double> row;
-    for (double v; ss >> v;) row.push_back(v);
-    t.rows.push_back(row);
-  }
-  return t;
-}
 
 double value_in(const std::string& text, const std::string& pattern) {
   std::smatch m;
@@ -112,10 +72,9 @@ TEST(FluidizedBed, ShortRunPressureDropCarriesTheBedWeight) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(run.exit_code, 0) << run.output;
 
-  const Table m = read_monitors(dir / "fluid" / "postProcessing" / "pfc" / "monitors.csv");
-  const int c_time = m.column("time"), c_particles = m.column("particles"), c_outside = m.column("outside"),
-            c_drop = m.column("pressure_drop"), c_newton = m.column("newton_relative_error");
-  ASSERT_GE(std::min({c_time, c_particles, c_outside, c_drop, c_newton}), 0) << "monitors.csv columns changed";
+  const Table m = pfc::test::read_csv(dir / "fluid" / "postProcessing" / "pfc" / "monitors.csv");
+  const std::size_t c_time = m.index("time"), c_particles = m.index("particles"), c_outside = m.index("outside"),
+                    c_drop = m.index("pressure_drop"), c_newton = m.index("newton_relative_error");
   const auto windows = static_cast<std::size_t>(std::llround(end / window));
   ASSERT_EQ(m.rows.size(), windows) << "one monitor row per window";
 
@@ -152,35 +111,40 @@ TEST(FluidizedBed, ShortRunPressureDropCarriesTheBedWeight) {
   EXPECT_NEAR(mean, 1.0, 0.15) << "normalised pressure drop over the second half (t > " << m.rows[half][c_time]
                                << " s)";
 
-  // The first window: the settled bed, still packed, at 3 U_mf. Beetstra's fixed-bed
-  // pressure drop of a uniform packing of the bed's mean void fraction (model A:
-  // dP/L = n Ksl u / eps with u = U/eps), from the bed height 2 z_cm at the end of settling.
-  const Table bed = read_columns(dir / "dem" / "bed.txt");  // t, z_cm, z_max, ke, p_z, F_fluid_z per window
+  // Window 1: the settled bed, still packed, at 3 U_mf (window 0 also accelerates the
+  // gas from rest, about 1.4 W more, with the drag coefficient of gas at rest: README.md).
+  // Beetstra's fixed-bed pressure drop of a uniform packing of the bed's mean void
+  // fraction (model A: dP/L = n Ksl u / eps with u = U/eps), from the bed height 2 z_cm
+  // at the end of settling (dem/bed.txt's first row).
+  const Table bed = pfc::test::read_print_file(dir / "dem" / "bed.txt");
   ASSERT_EQ(bed.rows.size(), m.rows.size()) << "dem/bed.txt: one row per window";
-  const double bed_height = 2 * bed.rows[0][1];
+  const std::vector<double> z_cm = bed.column("z_cm"), fluid_force = bed.column("F_fluid_z");
+  const double bed_height = 2 * z_cm[0];
   const double eps = 1 - n_particles * v_p / (area * bed_height);
   const auto beetstra = pfc::models::make_drag_law("beetstra");
   const double slip = u_inlet / eps;
   const double ksl = beetstra->ksl({eps, 2 * r_p, rho_f, rho_f * nu_f, slip});
   const double fixed_bed = (1 - eps) / v_p * ksl * slip / eps * bed_height / weight_per_area;
-  // Measured +1.3% (3.782 against 3.735; linear interpolation +1.5%); +-0.01 in eps moves the
-  // reference by -8..+9%, and a cell velocity decoupled from the flux at the bed's edges (the
-  // linear face values before seriesFaceInterpolation.H) gave -6%.
-  EXPECT_NEAR(dp_star[0], fixed_bed, 0.05 * fixed_bed)
-      << "packed bed (eps " << eps << ", height " << bed_height << " m): dP* " << dp_star[0];
+  // Tolerance 5%: +-0.01 in eps moves the reference by -8..+9%, and a cell velocity
+  // decoupled from the flux at the bed's edges (the linear face values before
+  // seriesFaceInterpolation.H) fell 15% short (README.md has the measured values).
+  ASSERT_GE(dp_star.size(), 2u);
+  EXPECT_NEAR(dp_star[1], fixed_bed, 0.05 * fixed_bed)
+      << "packed bed in window 1 (eps " << eps << ", height " << bed_height << " m): dP* " << dp_star[1]
+      << " (window 0: " << dp_star[0] << ")";
 
   // The momentum balance of the gas: what the particles get from the gas in DEM window
   // k + 1 (LIGGGHTS' total of the force it applies, computed by the fluid in window k)
   // against the pressure drop of window k minus the gas column's weight.
   double imbalance = 0;
   for (std::size_t k = half; k + 1 < m.rows.size(); ++k)
-    imbalance += (bed.rows[k + 1][5] - (m.rows[k][c_drop] - gas_column) * area) / weight;
+    imbalance += (fluid_force[k + 1] - (m.rows[k][c_drop] - gas_column) * area) / weight;
   imbalance /= static_cast<double>(m.rows.size() - 1 - half);
   EXPECT_NEAR(imbalance, 0.0, 0.02) << "mean (fluid force on the particles - (dP - rho_f g H) A) / W over the second "
                                        "half: the gas does not pay for the force the particles get";
 
-  std::printf("[fluidized_bed] %zu windows in %.0f s wall: dP* first window %.3f (Beetstra fixed bed %.3f, eps %.3f), "
-              "second half mean %.3f std %.3f; gas momentum imbalance %+.4f W; Newton error <= %.2e\n",
-              m.rows.size(), wall, dp_star[0], fixed_bed, eps, mean, std_dev, imbalance, worst_newton);
+  std::printf("[fluidized_bed] %zu windows in %.0f s wall: dP* window 1 %.3f (Beetstra fixed bed %.3f, eps %.3f; "
+              "window 0 %.3f), second half mean %.3f std %.3f; gas momentum imbalance %+.4f W; Newton error <= %.2e\n",
+              m.rows.size(), wall, dp_star[1], fixed_bed, eps, dp_star[0], mean, std_dev, imbalance, worst_newton);
   if (!HasFailure()) fs::remove_all(dir);
 }

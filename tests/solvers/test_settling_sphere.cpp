@@ -8,12 +8,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 
 #include "pfc/models/drag_law.hpp"
 #include "pfc/models/particle_fluid.hpp"
@@ -39,8 +41,8 @@ struct Settling {
 struct Outcome {
   int exit_code = -1;
   std::string output;
-  double v_end = 0, v_before = 0;  // settling speed at the end and 0.05 s earlier [m/s]
-  double newton_error = 0;         // largest Newton's-third-law error of the run
+  double v_end = NAN, v_before = NAN;  // settling speed at the end and 0.05 s earlier [m/s]
+  double newton_error = NAN;           // largest Newton's-third-law error of the run
 };
 
 std::string number(double v) {
@@ -75,29 +77,19 @@ Outcome run_settling(const std::string& name, const Settling& s) {
   const auto run = pfc::test::run_pfc(dir / "case.yaml");
   o.exit_code = run.exit_code;
   o.output = run.output;
+  if (o.exit_code != 0) return o;
   // LIGGGHTS prints t, y, vy every window (fix print in the case's script).
-  std::ifstream in(dir / "dem" / "particle_velocity.txt");
-  std::vector<std::pair<double, double>> tv;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream ss(line);
-    double t, y, vy;
-    if (ss >> t >> y >> vy) tv.emplace_back(t, -vy);
-  }
-  if (!tv.empty()) {
-    o.v_end = tv.back().second;
-    for (const auto& [t, v] : tv)
-      if (t <= tv.back().first - 0.05 + 1e-9) o.v_before = v;
-  }
-  std::ifstream mon(dir / "fluid/postProcessing/pfc/monitors.csv");
-  std::string header;
-  std::getline(mon, header);
-  for (std::string line; std::getline(mon, line);) {
-    std::vector<std::string> cols;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
-    if (cols.size() > 15) o.newton_error = std::max(o.newton_error, std::stod(cols[15]));
-  }
+  const auto velocity = pfc::test::read_print_file(dir / "dem" / "particle_velocity.txt");
+  const auto t = velocity.column("t"), vy = velocity.column("vy");
+  if (t.empty()) throw std::runtime_error((dir / "dem" / "particle_velocity.txt").string() + ": no rows");
+  o.v_end = -vy.back();
+  o.v_before = NAN;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] <= t.back() - 0.05 + 1e-9) o.v_before = -vy[i];
+  const auto monitors = pfc::test::read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
+  const auto newton = monitors.column("newton_relative_error");
+  if (newton.empty()) throw std::runtime_error((dir / "fluid/postProcessing/pfc/monitors.csv").string() + ": no rows");
+  o.newton_error = *std::max_element(newton.begin(), newton.end());
   return o;
 }
 
