@@ -1,6 +1,6 @@
 # Bubbling fluidized bed (paper section 3.1; Mueller et al. 2008) at U = 0.6 m/s
 # (2 U_mf), where the measured time-averaged void fraction profiles of
-# ../../../shared/reference/mueller-0.6ms/ apply: as case.yaml with the inlet at
+# reference/mueller-0.6ms/ apply: as case.yaml with the inlet at
 # 0.6 m/s, 3 s coupled after the 0.2 s settling (6000 windows). Output: fluid_0.6/
 # (a copy of fluid/ made by the setup, inlet set to 0.6 m/s) and dem/*_0.6*.
 # `./check case_0.6.yaml` averages the void fraction after start-up. README.md.
