@@ -147,8 +147,9 @@ std::vector<std::vector<double>> states_in_trace(const fs::path& dir) {
   return states;
 }
 
-// Runs a settling case and returns the sphere's vz at the end (from the trace).
-double settled_velocity(const CaseSpec& spec, double& seconds) {
+// Runs a settling case and returns the sphere's last particle_state row (from the trace):
+// tag, x, y, z, vx, vy, vz, radius.
+std::vector<double> settled_state(const CaseSpec& spec, double& seconds) {
   const auto dir = write_case(spec);
   const auto r = run_pfc(dir);
   seconds = r.seconds;
@@ -158,11 +159,17 @@ double settled_velocity(const CaseSpec& spec, double& seconds) {
   EXPECT_EQ(states.size(), windows);
   if (states.empty() || states.back().size() != 8) {
     ADD_FAILURE() << "no state of one particle in the last window";
-    return 0;
+    return std::vector<double>(8, NAN);
   }
   const auto& last = states.back();
   EXPECT_EQ(last[0], 1.0) << "tag";
   EXPECT_DOUBLE_EQ(last[7], kD / 2) << "radius";
+  return last;
+}
+
+// The sphere's vz at the end, in a fluid at rest (it falls straight down).
+double settled_velocity(const CaseSpec& spec, double& seconds) {
+  const auto last = settled_state(spec, seconds);
   EXPECT_DOUBLE_EQ(last[1], 0.0);
   EXPECT_DOUBLE_EQ(last[4], 0.0);
   return last[6];
@@ -385,16 +392,29 @@ TEST_F(DemAdapterRun, SettlingSphereReachesStokesVelocityExplicit1msWindows) {
   EXPECT_NEAR(-vz, vt, 1e-3 * vt);
 }
 
+// Implicit coupling in a moving fluid: the sphere's velocity relaxes to u_f + v_t, with
+// u_f different in each component, so a uf column of particle_drag_implicit read into
+// the wrong component, or Ksl and uf swapped, moves the sphere elsewhere.
 TEST_F(DemAdapterRun, SettlingSphereReachesStokesVelocityImplicit4msWindows) {
   CaseSpec spec{"implicit", implicit_script(), "implicit"};
   spec.window = 4e-3;  // 400 DEM steps of 1e-5 s: a quarter of the relaxation time
-  spec.end = 0.152;    // 38 windows
+  spec.end = 0.152;    // 38 windows, 9 relaxation times
+  // At most 1.5 mm sideways in 0.15 s, also with the components swapped: the sphere
+  // stays inside the 4 mm wide box, and a swap shows as a wrong velocity.
+  const double u_f[3] = {0.002, -0.004, 0.01};
+  spec.fluid_args = "--fluid-velocity, \"0.002,-0.004,0.01\"";
   double seconds = 0;
-  const double vz = settled_velocity(spec, seconds);
+  const auto last = settled_state(spec, seconds);
   const double vt = stokes_terminal_velocity();
-  std::printf("[ measured ] implicit, 4 ms windows: vz(0.152 s) = %.9g m/s, v_t = %.9g m/s, error %.3g %%, %.2f s wall\n",
-              vz, -vt, 100 * std::abs(-vz - vt) / vt, seconds);
-  EXPECT_NEAR(-vz, vt, 1e-3 * vt);
+  const double expected[3] = {u_f[0], u_f[1], u_f[2] - vt};
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(last[4 + c], expected[c], 1e-3 * vt) << "velocity component " << "xyz"[c] << " (u_f + v_t)";
+  std::printf("[ measured ] implicit, 4 ms windows, u_f = (%g, %g, %g): v(0.152 s) = (%.9g, %.9g, %.9g) m/s, "
+              "expected (%.9g, %.9g, %.9g), largest error %.3g %% of v_t, %.2f s wall\n",
+              u_f[0], u_f[1], u_f[2], last[4], last[5], last[6], expected[0], expected[1], expected[2],
+              100 * std::max({std::abs(last[4] - expected[0]), std::abs(last[5] - expected[1]),
+                              std::abs(last[6] - expected[2])}) / vt,
+              seconds);
 }
 
 TEST_F(DemAdapterRun, FluidFirstInTheWindowGivesTheSameTerminalVelocity) {
@@ -485,7 +505,9 @@ TEST_F(DemAdapterRun, ParticlesInsertedFromZeroAndLeavingTheBoxAreFollowedByTag)
       tags.insert(s[row * 8]);
       EXPECT_DOUBLE_EQ(s[row * 8 + 7], 5e-5) << "radius, window " << k;
       EXPECT_LE(s[row * 8 + 6], 0.0) << "falling, window " << k;
-      if (row > 0) EXPECT_LT(s[(row - 1) * 8], s[row * 8]) << "rows in tag order";
+      if (row > 0) {
+        EXPECT_LT(s[(row - 1) * 8], s[row * 8]) << "rows in tag order";
+      }
     }
   }
   EXPECT_EQ(tags, (std::set<double>{1, 2, 3, 4, 5}));
