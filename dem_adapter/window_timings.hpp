@@ -1,7 +1,9 @@
 #pragma once
 // Where pfc-liggghts spends the wall time of each coupling window, one CSV row
 // per window (the file of --timings, default pfc-liggghts-timings.csv in the
-// working directory; columns in docs/dem-adapter.md). benchmarks/bench_fluidized_bed
+// working directory; columns in docs/dem-adapter.md). Variants of one case that share
+// the DEM's folder give each run its own name with --timings (cases/fluidized_bed's
+// case_long.yaml: pfc-liggghts-timings_long.csv). benchmarks/bench_fluidized_bed
 // reads it next to the fluid's monitors.csv to split a run's wall time.
 //
 // The clock columns are std::chrono::steady_clock (CLOCK_MONOTONIC on Linux),
