@@ -1,7 +1,7 @@
 // Single particle settling with the real solvers: pfcFluidFoam (OpenFOAM) and
 // pfc-liggghts (LIGGGHTS) through `pfc run`. The terminal velocity must match
-// the value of the drag law in use within 1% (validation.md): the analytic
-// Stokes value, the published numbers of validation.md, and for a sweep of
+// the value of the drag law in use within 1% (cases/settling_sphere/README.md): the analytic
+// Stokes value, the published numbers in that README, and for a sweep of
 // particle Reynolds numbers 0.1..1000 across the drag laws, the root of the
 // law's force balance.
 #include <gtest/gtest.h>
@@ -95,7 +95,7 @@ Outcome run_settling(const std::string& name, const Settling& s) {
 
 }  // namespace
 
-// validation.md: d 100 um, rho_p 3000, rho_f 10, mu 1e-4: Stokes 0.1630 m/s (analytic
+// cases/settling_sphere/README.md: d 100 um, rho_p 3000, rho_f 10, mu 1e-4: Stokes 0.1630 m/s (analytic
 // (rho_p - rho_f) g d^2 / (18 mu)), Schiller-Naumann 0.1373, Di Felice 0.1286.
 TEST(SettlingSphere, StokesTerminalVelocityWithinOnePercentOfAnalytic) {
   const Settling s;
