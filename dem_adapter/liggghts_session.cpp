@@ -12,6 +12,7 @@
 
 // LIGGGHTS 3.8 (Debian libliggghts-dev), used unmodified.
 #include <atom.h>
+#include <domain.h>
 #include <input.h>
 #include <lammps.h>
 #include <library_cfd_coupling.h>
@@ -70,6 +71,33 @@ long long Liggghts::step() const { return static_cast<long long>(as_lammps(lmp_)
 double Liggghts::time() const { return as_lammps(lmp_)->update->get_cur_time(); }
 long long Liggghts::natoms() const { return static_cast<long long>(as_lammps(lmp_)->atom->natoms); }
 int Liggghts::max_tag() const { return liggghts_get_maxtag(lmp_); }
+
+Liggghts::Box Liggghts::box() const {
+  const auto* domain = as_lammps(lmp_)->domain;
+  Box b;
+  for (int d = 0; d < 3; ++d) {
+    b.lo[d] = domain->boxlo[d];
+    b.hi[d] = domain->boxhi[d];
+    b.periodic[d] = domain->periodicity[d] != 0;
+  }
+  return b;
+}
+
+void Liggghts::gather_density(TagArray& out) {
+  out.resize(max_tag());
+  const auto* atom = as_lammps(lmp_)->atom;
+  constexpr double kPi = 3.14159265358979323846;
+  for (int i = 0; i < atom->nlocal; ++i) {
+    const int tag = atom->tag[i];
+    if (tag < 1 || tag > out.max_tag()) continue;
+    double density = 0;
+    if (atom->density_flag && atom->density)
+      density = atom->density[i];
+    else if (atom->rmass_flag && atom->rmass && atom->radius && atom->radius[i] > 0)
+      density = atom->rmass[i] / (4.0 / 3.0 * kPi * atom->radius[i] * atom->radius[i] * atom->radius[i]);
+    out.row(tag)[0] = density;
+  }
+}
 
 void Liggghts::run(long long steps) {
   // The setup was done by `run 0` after the script: no neighbour list rebuild or

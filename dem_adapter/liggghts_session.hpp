@@ -8,6 +8,7 @@
 // (Error::all, after writing "ERROR: ..." to its screen and log) or MPI_Abort
 // (Error::one, after writing "ERROR on proc 0: ..." to its screen only). Its
 // screen is therefore a line-buffered file that error_report() reads back.
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -57,6 +58,13 @@ class Liggghts {
   long long natoms() const;   // atom->natoms (not current right after atoms were lost)
   int max_tag() const;        // largest particle tag in use (0 without particles)
 
+  // The simulation box (domain->boxlo/boxhi) [m] and which of x, y, z are periodic.
+  struct Box {
+    std::array<double, 3> lo{}, hi{};
+    std::array<bool, 3> periodic{};
+  };
+  Box box() const;
+
   // `run steps pre no post no`. The first half step of a run uses the forces of
   // the last step before it (pre no keeps them): the fluid force applied between
   // two runs acts from the second half step on.
@@ -68,6 +76,10 @@ class Liggghts {
   // data_of_to_liggghts: sets `name` of every particle by tag from `in`, which must
   // have max_tag() rows.
   void scatter(const char* name, const char* type, TagArray& in);
+  // Fills `out` (resized to max_tag()) with each particle's density [kg/m3] by
+  // tag, from LIGGGHTS' per-atom density (atom_style granular), or mass / volume
+  // for styles with a per-atom mass only. Serial LIGGGHTS: all atoms are local.
+  void gather_density(TagArray& out);
 
   // Deletes the particles with these tags (`group ... id` + `delete_atoms group
   // ... compress no`: the other particles keep their tags). Unknown tags are skipped.

@@ -3,7 +3,9 @@
 //   1. applies the hydrodynamic forces received from the fluid to the particles,
 //      by tag (fix couple/cfd/force, or couple/cfd/force/implicit),
 //   2. runs the window's DEM steps (`run N pre no post no`, in chunks with heartbeats),
-//   3. gathers x, v and radius by tag and sends particle_state [N, 8].
+//   3. gathers x, v, radius and density by tag and sends particle_state [N, 9],
+//      after checking that no particle was lost (particle_ledger.hpp) or blew up
+//      (blowup_guard.hpp).
 // What the script must contain and what is exchanged: docs/dem-adapter.md.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -17,7 +19,9 @@
 #include <memory>
 #include <optional>
 
+#include "blowup_guard.hpp"
 #include "liggghts_session.hpp"
+#include "particle_ledger.hpp"
 #include "pfc/client/participant.hpp"
 #include "pfc/core/case_config.hpp"
 #include "pfc/core/user_error.hpp"
@@ -40,7 +44,7 @@ constexpr const char* kState = "particle_state";
 constexpr const char* kForces = "particle_forces";
 constexpr const char* kImplicit = "particle_drag_implicit";
 constexpr const char* kRemovals = "particle_removals";
-constexpr int kStateColumns = 8;
+constexpr int kStateColumns = 9;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -144,7 +148,7 @@ int substeps_from_case(const std::optional<pfc::client::ConnectOptions>& connect
 }
 
 const char* column_name(int width, int column) {
-  static const char* state[] = {"tag", "x", "y", "z", "vx", "vy", "vz", "radius"};
+  static const char* state[] = {"tag", "x", "y", "z", "vx", "vy", "vz", "radius", "density"};
   static const char* vec[] = {"fx", "fy", "fz"};
   static const char* drag[] = {"Ksl", "ufx", "ufy", "ufz"};
   if (width == kStateColumns) return state[column];
@@ -158,14 +162,17 @@ class DemAdapter {
  public:
   DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling,
              bool remove_outside, const pfc::client::ConnectOptions& connect, double chunk_seconds,
-             const std::string& timings_file)
+             const std::string& timings_file, pfc::dem::LostParticles lost_particles, double max_speed)
       : p_(participant),
         lmp_(lmp),
         script_(script),
         case_file_(connect.case_file),
         coupling_(coupling),
         timings_file_(timings_file),
-        remove_outside_(remove_outside) {
+        remove_outside_(remove_outside),
+        ledger_({p_.name(), script, lmp.box(), p_.welcome().window}, lost_particles),
+        guard_({p_.name(), implicit() ? "implicit" : "explicit", lmp.box(), p_.welcome().window, lmp.timestep()},
+               max_speed) {
     // A chunk of DEM steps takes about this long between two heartbeats: well
     // inside the coupler's silence timeout (heartbeat() sends at most every timeout/4).
     chunk_seconds_ = chunk_seconds > 0
@@ -218,11 +225,15 @@ class DemAdapter {
       t.time = w.time;
       exit_report().activity = fmt::format("in window {} (t = {:.9g} s)", w.index, w.time);
       auto t0 = Clock::now();
+      if (windows_ == 0) start_ledger(w);
       apply_received(w);
       t.seconds_adapter += seconds_since(t0);
       run_substeps(w.substeps, t);
       t0 = Clock::now();
       gather_state(w);
+      guard_.check(sent_rows(), w.index, w.time);
+      ledger_.update(sent_rows(), w.index, w.time);
+      report_at_end();
       t.seconds_adapter += seconds_since(t0);
       t0 = Clock::now();
       p_.write(kState, pfc::protocol::ElementType::f64,
@@ -244,6 +255,25 @@ class DemAdapter {
 
  private:
   bool implicit() const { return coupling_ == Coupling::implicit_drag; }
+  pfc::dem::StateRows sent_rows() const { return {state_.data(), sent_tags_.size(), kStateColumns}; }
+  // The particles before the first window's steps: what the first particle_state
+  // is compared with (none of them is sent).
+  void start_ledger(const pfc::client::Window& first) {
+    pfc::client::Window at_start = first;
+    at_start.length = 0;
+    gather_state(at_start);
+    ledger_.start(sent_rows());
+    sent_tags_.clear();
+    state_.clear();
+    report_at_end();
+  }
+  // The run's particle balance and speeds, for pfc run's summary (the bye's end report).
+  void report_at_end() {
+    pfc::protocol::EndReport report;
+    ledger_.add_to(report);
+    guard_.add_to(report);
+    p_.set_end_report(std::move(report));
+  }
 
   // Checks shape and values of a per-particle array the fluid sent for the rows
   // of the last particle_state; returns its values.
@@ -338,6 +368,7 @@ class DemAdapter {
     }
     if (tags.empty()) return;
     lmp_.delete_particles(tags);
+    ledger_.removed_on_request(tags);
     removed_ += tags.size();
     std::printf("pfc-liggghts '%s': window %llu (t = %.9g s): removed %zu particle(s) outside the fluid mesh "
                 "(%llu so far), %lld left\n",
@@ -375,6 +406,7 @@ class DemAdapter {
     lmp_.gather("x", "vector-atom", x_);
     lmp_.gather("v", "vector-atom", v_);
     lmp_.gather("radius", "scalar-atom", radius_);
+    lmp_.gather_density(density_);
     const int max_tag = radius_.max_tag();
     const std::size_t before = sent_tags_.size();
     sent_tags_.clear();
@@ -385,7 +417,8 @@ class DemAdapter {
       if (r == 0.0) continue;
       const double* x = x_.row(tag);
       const double* v = v_.row(tag);
-      const double row[kStateColumns] = {static_cast<double>(tag), x[0], x[1], x[2], v[0], v[1], v[2], r};
+      const double row[kStateColumns] = {static_cast<double>(tag), x[0], x[1], x[2], v[0], v[1], v[2], r,
+                                         density_.row(tag)[0]};
       for (int c = 1; c < kStateColumns; ++c)
         if (!std::isfinite(row[c]))
           throw UserError(fmt::format(
@@ -416,7 +449,9 @@ class DemAdapter {
   long long chunk_ = 0;
   std::vector<int> sent_tags_;  // tag of each row of the last particle_state sent
   std::vector<double> state_;
-  TagArray x_{3}, v_{3}, radius_{1}, force_{3}, ksl_{1}, uf_{3};
+  TagArray x_{3}, v_{3}, radius_{1}, density_{1}, force_{3}, ksl_{1}, uf_{3};
+  pfc::dem::ParticleLedger ledger_;
+  pfc::dem::BlowupGuard guard_;
   std::uint64_t applied_forces_ = pfc::protocol::kNoSyncPoint, applied_implicit_ = pfc::protocol::kNoSyncPoint,
                 applied_removals_ = pfc::protocol::kNoSyncPoint;
   std::uint64_t windows_ = 0, runs_ = 0;
@@ -447,7 +482,8 @@ int main(int argc, char** argv) {
   std::string timings_file = "pfc-liggghts-timings.csv";
   bool check_only = false;
   bool remove_outside = false;
-  double chunk_seconds = 0;
+  double chunk_seconds = 0, max_speed = 0;
+  std::string lost_particles = "stop";
   app.add_option("--script", script, "LIGGGHTS input script (relative to the working directory)")->required();
   app.add_option("--coupling", coupling_name,
                  "explicit: the fluid sends particle_forces, applied by fix couple/cfd/force; implicit: it also sends "
@@ -467,6 +503,14 @@ int main(int argc, char** argv) {
                "delete the particles the fluid reports outside its mesh (field particle_removals, sent by "
                "pfcFluidFoam with outsideParticles remove in constant/couplingProperties); list the field in this "
                "participant's needs and the fluid's offers in the case file");
+  app.add_option("--lost-particles", lost_particles,
+                 "a particle that LIGGGHTS deletes without being asked to (it left the box, a fix deleted it): stop "
+                 "(default) stops the run naming it; warn warns per window and counts them in the run's summary")
+      ->check(CLI::IsMember({"stop", "warn"}));
+  app.add_option("--max-speed", max_speed,
+                 "particle speed [m/s] above which the run stops as an unstable coupling (default: the DEM box's "
+                 "largest extent per coupling window)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--check", check_only,
                "only check the script and run it up to the first coupling window, without connecting to a coupler");
   CLI11_PARSE(app, argc, argv);
@@ -509,7 +553,9 @@ int main(int argc, char** argv) {
     report.activity = "while connecting";
     report.participant = std::make_unique<Participant>(kRole, report.offers, report.needs, *report.connect);
     DemAdapter adapter(*report.participant, lmp, script, coupling, remove_outside, *report.connect, chunk_seconds,
-                       timings_file == "none" ? std::string() : timings_file);
+                       timings_file == "none" ? std::string() : timings_file,
+                       lost_particles == "warn" ? pfc::dem::LostParticles::warn : pfc::dem::LostParticles::stop,
+                       max_speed);
     adapter.check_timestep();
     adapter.run();
     g_liggghts_running = false;

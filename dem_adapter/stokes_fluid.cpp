@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
       if (p.has("particle_state")) {
         const auto view = p.read("particle_state");
         const auto& h = *view.header;
-        if (h.rank != 2 || h.shape[1] != 8 || h.element_type != pfc::protocol::ElementType::f64) {
-          p.fail(fmt::format("participant '{}': particle_state at sync point {} is not f64 [N, 8]", me, w.index));
+        if (h.rank != 2 || h.shape[1] != 9 || h.element_type != pfc::protocol::ElementType::f64) {
+          p.fail(fmt::format("participant '{}': particle_state at sync point {} is not f64 [N, 9]", me, w.index));
           return 3;
         }
         n = h.shape[0];
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
       forces.assign(n * 3, 0.0);
       drag.assign(n * 4, 0.0);
       for (std::uint64_t i = 0; i < n; ++i) {
-        const double* row = s + i * 8;  // tag, x, y, z, vx, vy, vz, radius
+        const double* row = s + i * 9;  // tag, x, y, z, vx, vy, vz, radius, density
         const double d = 2 * row[7];
         const double volume = M_PI * d * d * d / 6;
         const double ksl = 3 * M_PI * mu * d;

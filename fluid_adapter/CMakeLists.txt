@@ -4,6 +4,7 @@ openfoam_add_application(pfcFluidFoam
   SOURCES
     pfcFluidFoam.C
     particleCoupling.C
+    explicitDragLimit.C
     couplingMonitor.C
     voidfraction/voidFractionModel.C
     voidfraction/centreVoidFraction.C

@@ -51,12 +51,14 @@ void ParticleCoupling::set_particles(const double* state, std::size_t n) {
   particles_.x.resize(n);
   particles_.v.resize(n);
   particles_.r.resize(n);
+  particles_.density.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double* row = state + 8 * i;
+    const double* row = state + 9 * i;
     particles_.tag[i] = row[0];
     particles_.x[i] = Foam::vector(row[1], row[2], row[3]);
     particles_.v[i] = Foam::vector(row[4], row[5], row[6]);
     particles_.r[i] = row[7];
+    particles_.density[i] = row[8];
   }
 }
 

@@ -26,6 +26,7 @@ struct ParticleSet {
   std::vector<double> tag;
   std::vector<Foam::vector> x, v;  // [m], [m/s]
   std::vector<double> r;           // [m]
+  std::vector<double> density;     // [kg/m3]
   std::size_t size() const { return tag.size(); }
 };
 
@@ -48,9 +49,11 @@ class ParticleCoupling {
   ParticleCoupling(const Foam::fvMesh& mesh, const Foam::dictionary& properties, double rho_f, double nu_f);
   ~ParticleCoupling();
 
-  // Reads a particle_state array [N, 8] (tag, x, y, z, vx, vy, vz, radius).
+  // Reads a particle_state array [N, 9] (tag, x, y, z, vx, vy, vz, radius, density).
   void set_particles(const double* state, std::size_t n);
   const ParticleSet& particles() const { return particles_; }
+  // Drag coefficient of each particle [N s/m] from the last update_drag (0 outside the mesh).
+  const std::vector<double>& ksl() const { return ksl_; }
 
   // Locates the particles and fills the void fraction; returns particles outside.
   void update_void_fraction(Foam::volScalarField& voidfraction, CouplingReport& report);

@@ -4,7 +4,7 @@ built against Debian's OpenFOAM libraries (OpenFOAM itself unmodified), that
 solves the volume-averaged incompressible Navier-Stokes equations of model A
 (He, Bayly & Hassanpour eqs. 1-2) with PIMPLE on the case's own mesh, and
 couples to the DEM through the pfc coupler:
-  receives  particle_state  [N, 8]  (tag, x, v, radius)
+  receives  particle_state  [N, 9]  (tag, x, v, radius, density)
   sends     particle_forces [N, 3]  (drag + pressure gradient, or pressure
             gradient only with particle_drag_implicit [N, 4] = Ksl, uf)
             particle_removals [M] (tags of particles outside the mesh, with
@@ -30,6 +30,7 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "zeroGradientFvPatchFields.H"
 
 #include "couplingMonitor.H"
+#include "explicitDragLimit.H"
 #include "particleCoupling.H"
 #include "pfc/client/participant.hpp"
 #include "pfc/core/user_error.hpp"
@@ -130,6 +131,8 @@ int main(int argc, char *argv[])
             << ", void fraction model " << coupling.void_fraction_model_name().c_str()
             << ", " << couplingMode << " drag, " << welcome.substeps << " fluid step(s) per window" << nl << endl;
 
+        pfc::fluid::ExplicitDragLimit dragLimit({participant->name(), couplingProperties.objectPath().c_str(),
+                                                  coupling.drag_law_name(), welcome.window, !implicitDrag});
         pfc::fluid::CouplingMonitor monitor((runTime.globalPath()/"postProcessing"/"pfc"/"monitors.csv"));
         std::vector<double> forces, implicitColumns;
         pfc::client::Window w;
@@ -158,11 +161,11 @@ int main(int argc, char *argv[])
             {
                 const auto state = participant->read("particle_state");
                 const std::size_t n = state.header->rank == 2 ? state.header->shape[0] : 0;
-                if (state.header->rank != 2 || state.header->shape[1] != 8)
-                    throw pfc::UserError(fmt::format("particle_state of window {} has shape [{}, {}]; expected [N, 8] "
+                if (state.header->rank != 2 || state.header->shape[1] != 9)
+                    throw pfc::UserError(fmt::format("particle_state of window {} has shape [{}, {}]; expected [N, 9] "
                                                      "(see protocols/fields.md)", w.index, state.header->shape[0],
                                                      state.header->shape[1]));
-                const std::string bad = firstNonFinite(state.f64(), n, 8, nullptr);
+                const std::string bad = firstNonFinite(state.f64(), n, 9, nullptr);
                 if (!bad.empty())
                     throw pfc::UserError(fmt::format("participant 'fluid' received a non-finite value in field "
                                                      "particle_state at sync point {}: {}", w.index, bad));
@@ -220,6 +223,12 @@ int main(int argc, char *argv[])
             if (!bad.empty())
                 throw pfc::UserError(fmt::format("participant 'fluid' computed a non-finite value in field "
                                                  "particle_forces at sync point {}: {}", w.index, bad));
+            // Explicit drag beyond its stability limit stops here, before these forces are sent.
+            const std::string dragWarning = dragLimit.check(ps, coupling.ksl(), w.index, w.time);
+            if (!dragWarning.empty()) Warning<< dragWarning.c_str() << endl;
+            pfc::protocol::EndReport endReport;
+            dragLimit.add_to(endReport);
+            participant->set_end_report(std::move(endReport));
             double drop = 0;
             if (dropPatches.size() == 2)
                 drop = rhoFluid.value()*(patchMean(p, dropPatches[0]) - patchMean(p, dropPatches[1]));

@@ -221,7 +221,7 @@ void Participant::wait_for_bye() {
   send_pending_ack();
   while (!got_bye_) receive_one();
   finished_ = true;
-  send_control(MessageKind::bye);
+  send_control(MessageKind::bye, protocol::encode_end_report(end_report_));
 }
 
 bool Participant::next_window(Window& w) {

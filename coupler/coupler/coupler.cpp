@@ -143,6 +143,7 @@ struct Coupler::State {
       : config(c), hub(h), trace(t), alive(a), n(c.participants.size()), incoming(n), last_heard(n, Clock::now()),
         said_hello(n, false), said_bye(n, false), data_endpoints(n), acked(n, -1), finished(n, -1) {
     summary.bytes_per_field.assign(c.fields.size(), 0);
+    summary.end_reports.assign(n, {});
   }
 
   const std::string& name(std::size_t p) const { return config.participants.at(p).name; }
@@ -380,6 +381,7 @@ struct Coupler::State {
                          text_of(in.control)));
       case MessageKind::bye:
         said_bye[p] = true;
+        summary.end_reports[p] = text_of(in.control);
         if (!shutting_down)
           fail(fmt::format("participant '{}' left the run {} before the end (t_end = {:.6g} s)", name(p), where(),
                            config.end_time));

@@ -20,6 +20,7 @@
 
 #include "pfc/coupler/child_processes.hpp"
 #include "pfc/coupler/coupler.hpp"
+#include "pfc/coupler/end_reports.hpp"
 #include "pfc/coupler/progress_display.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/trace/trace_writer.hpp"
@@ -141,6 +142,7 @@ int run_zmq(const CaseConfig& config, const RunOptions& options) {
     }
     trace.reset();
     print_summary(config, summary);
+    if (print_end_reports(config, summary) > 0 && status == 0) status = kFinishedWithWarnings;
     return status;
   } catch (const UserError& e) {
     display.finish();
@@ -248,7 +250,8 @@ int run_mpi(const CaseConfig& config, const RunOptions& options) {
                  "pfc: the run had failed, but the MPI job was still running %g s later (a participant that does "
                  "not finish, or mpirun itself stuck); pfc stopped it (transport.timeout in %s)\n",
                  config.transport.timeout, config.path.c_str());
-  if (code != 0) {
+  // pfc serve's own verdict on a run that went to its end: it printed why.
+  if (code != 0 && !(code == kFinishedWithWarnings && !stopped)) {
     std::ifstream in(mpirun_log);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::fprintf(stderr, "%s", text.c_str());
@@ -307,7 +310,7 @@ int serve_case(const CaseConfig& config, const RunOptions& options) {
     display.finish();
     trace.reset();
     print_summary(config, summary);
-    return 0;
+    return print_end_reports(config, summary) > 0 ? kFinishedWithWarnings : 0;
   } catch (const UserError& e) {
     display.finish();
     std::fprintf(stderr, "pfc: run '%s' failed: %s\n", config.name.c_str(), e.what());

@@ -77,6 +77,7 @@ struct CaseSpec {
   double window = 1e-3, end = 0.15, dem_dt = 1e-5;
   double timeout = 20;
   std::string fluid_args;          // extra arguments of pfc-stokes-fluid, YAML flow items
+  std::string dem_args;            // extra arguments of pfc-liggghts, YAML flow items
   bool fluid_first = false;
   std::string transport = "zmq";
 };
@@ -95,7 +96,8 @@ fs::path write_case(const CaseSpec& c) {
       << "trace:\n  enabled: true\n"
       << "participants:\n"
       << "  - name: dem\n    role: dem\n    executable: " << kBin << "/pfc-liggghts\n"
-      << "    args: [--script, in.liggghts, --coupling, " << c.coupling << "]\n"
+      << "    args: [--script, in.liggghts, --coupling, " << c.coupling << (c.dem_args.empty() ? "" : ", " + c.dem_args)
+      << "]\n"
       << "    dt: " << c.dem_dt << "\n    offers: [particle_state]\n    needs: " << fluid_fields << "\n"
       << "  - name: fluid\n    role: fluid\n    executable: " << kBin << "/pfc-stokes-fluid\n"
       << "    args: [--rho, \"" << kRhoF << "\", --mu, \"" << kMu << "\", --gravity, \"0,0,-" << kG
@@ -129,7 +131,7 @@ std::string log_of(const fs::path& dir, const std::string& participant) {
   return read_text(dir / "run" / "logs" / (participant + ".log"));
 }
 
-// Every particle_state the DEM sent, in order: rows of 8 values.
+// Every particle_state the DEM sent, in order: rows of 9 values.
 std::vector<std::vector<double>> states_in_trace(const fs::path& dir) {
   pfc::trace::TraceReader trace((dir / "trace.h5").string());
   const auto& fields = trace.metadata().fields;
@@ -138,7 +140,7 @@ std::vector<std::vector<double>> states_in_trace(const fs::path& dir) {
     const auto& h = trace.header(i);
     if (h.kind != MessageKind::data || fields.at(h.field) != "particle_state") continue;
     EXPECT_EQ(h.rank, 2);
-    EXPECT_EQ(h.shape[1], 8u);
+    EXPECT_EQ(h.shape[1], 9u);
     const auto bytes = trace.payload(i);
     std::vector<double> values(bytes.size() / sizeof(double));
     if (!values.empty()) std::memcpy(values.data(), bytes.data(), bytes.size());
@@ -156,13 +158,14 @@ double settled_velocity(const CaseSpec& spec, double& seconds) {
   const auto states = states_in_trace(dir);
   const auto windows = static_cast<std::size_t>(std::llround(spec.end / spec.window));
   EXPECT_EQ(states.size(), windows);
-  if (states.empty() || states.back().size() != 8) {
+  if (states.empty() || states.back().size() != 9) {
     ADD_FAILURE() << "no state of one particle in the last window";
     return 0;
   }
   const auto& last = states.back();
   EXPECT_EQ(last[0], 1.0) << "tag";
   EXPECT_DOUBLE_EQ(last[7], kD / 2) << "radius";
+  EXPECT_DOUBLE_EQ(last[8], kRhoP) << "density";
   EXPECT_DOUBLE_EQ(last[1], 0.0);
   EXPECT_DOUBLE_EQ(last[4], 0.0);
   return last[6];
@@ -452,10 +455,14 @@ std::string inserting_script() {
 TEST_F(DemAdapterRun, ParticlesInsertedFromZeroAndLeavingTheBoxAreFollowedByTag) {
   CaseSpec spec{"insert", inserting_script()};
   spec.end = 0.12;
+  spec.dem_args = "--lost-particles, warn";  // they leave the box: counted, not a plain success
   const auto dir = write_case(spec);
   const auto r = run_pfc(dir);
-  ASSERT_EQ(r.exit_code, 0) << r.output << log_of(dir, "dem");
+  ASSERT_EQ(r.exit_code, 4) << r.output << log_of(dir, "dem");
   EXPECT_NE(r.output.find("finished: 120 windows"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("dem: particles at the start 0, inserted 5, removed on request 0, lost 5, at the end 0"),
+            std::string::npos)
+      << r.output;
 
   const auto n = counts_in_fluid_log(log_of(dir, "fluid"));
   ASSERT_EQ(n.size(), 120u) << log_of(dir, "fluid");
@@ -480,12 +487,13 @@ TEST_F(DemAdapterRun, ParticlesInsertedFromZeroAndLeavingTheBoxAreFollowedByTag)
   std::set<double> tags;
   for (std::size_t k = 0; k < states.size(); ++k) {
     const auto& s = states[k];
-    ASSERT_EQ(s.size(), 8u * n[k]) << "window " << k << ": the fluid logged what the DEM sent";
-    for (std::size_t row = 0; row < s.size() / 8; ++row) {
-      tags.insert(s[row * 8]);
-      EXPECT_DOUBLE_EQ(s[row * 8 + 7], 5e-5) << "radius, window " << k;
-      EXPECT_LE(s[row * 8 + 6], 0.0) << "falling, window " << k;
-      if (row > 0) EXPECT_LT(s[(row - 1) * 8], s[row * 8]) << "rows in tag order";
+    ASSERT_EQ(s.size(), 9u * n[k]) << "window " << k << ": the fluid logged what the DEM sent";
+    for (std::size_t row = 0; row < s.size() / 9; ++row) {
+      tags.insert(s[row * 9]);
+      EXPECT_DOUBLE_EQ(s[row * 9 + 7], 5e-5) << "radius, window " << k;
+      EXPECT_DOUBLE_EQ(s[row * 9 + 8], 3000) << "density, window " << k;
+      EXPECT_LE(s[row * 9 + 6], 0.0) << "falling, window " << k;
+      if (row > 0) EXPECT_LT(s[(row - 1) * 9], s[row * 9]) << "rows in tag order";
     }
   }
   EXPECT_EQ(tags, (std::set<double>{1, 2, 3, 4, 5}));

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "pfc/protocol/end_report.hpp"
 #include "pfc/protocol/handshake.hpp"
 #include "pfc/protocol/header.hpp"
 #include "pfc/transport/transport.hpp"
@@ -82,6 +83,9 @@ class Participant {
   void finish_window();  // ack of the current window
   // Reports a failure to the coupler, which stops the run naming this participant.
   void fail(const std::string& message);
+  // What this participant says about the whole run in its bye (counters, notes,
+  // warnings; `pfc run` prints them in its summary). The last one set goes.
+  void set_end_report(protocol::EndReport report) { end_report_ = std::move(report); }
 
  private:
   // A received array: its header and bytes (buffers are reused from window to window).
@@ -115,6 +119,7 @@ class Participant {
   protocol::Header control_header_;      // the coupler's last message
   std::int64_t advanced_ = -1;           // last window the coupler sent an advance for
   bool got_bye_ = false;
+  protocol::EndReport end_report_;       // the payload of this participant's bye
   std::uint64_t next_index_ = 0;         // the window of this participant's next step
   std::vector<std::int64_t> written_;    // payload bytes written in this window, by field id (-1: not written)
   // Acks of finished windows not sent yet (they go in batches, rate-limited).

@@ -42,6 +42,7 @@ struct RunSummary {
   std::uint64_t messages = 0;
   std::uint64_t bytes_forwarded = 0;
   std::vector<std::uint64_t> bytes_per_field;  // by field id
+  std::vector<std::string> end_reports;        // by participant: the payload of its bye (protocol/end_report.hpp)
 };
 
 class Coupler {
