@@ -41,6 +41,7 @@ struct Spec {
   std::string dem_args;        // extra arguments of pfc-liggghts, YAML flow items
   double rho_f = 10, mu = 1e-4;  // the test fluid
   double window = 1e-3, end = 0.02;
+  std::string transport = "zmq";
 };
 
 struct Result {
@@ -73,7 +74,7 @@ class DemLostParticles : public ::testing::Test {
     std::snprintf(numbers, sizeof numbers, "  window: %.17g\n  end: %.17g\n", s.window, s.end);
     std::ofstream(dir / "case.yaml")
         << "pfc_case: 1\nname: lost-" << s.name << "\ntime:\n" << numbers
-        << "transport:\n  type: zmq\n  timeout: 20\n  connect_timeout: 60\n"
+        << "transport:\n  type: " << s.transport << "\n  timeout: 20\n  connect_timeout: 60\n"
         << "scheme:\n  order: [dem, fluid]\ntrace:\n  enabled: false\nparticipants:\n"
         << "  - name: dem\n    role: dem\n    executable: " << kBin << "/pfc-liggghts\n"
         << "    args: [--script, in.liggghts" << (s.dem_args.empty() ? "" : ", " + s.dem_args) << "]\n"
@@ -141,6 +142,19 @@ TEST_F(DemLostParticles, WithTheWarningOptionTheRunGoesOnCountsThemAndIsNoPlainS
   // The per-window warning in the DEM's log, naming the particle.
   EXPECT_NE(r.dem_log.find("WARNING: LIGGGHTS lost particle tag 2 in window 0"), std::string::npos) << r.dem_log;
   EXPECT_NE(r.dem_log.find("1 lost so far (--lost-particles warn)"), std::string::npos) << r.dem_log;
+}
+
+// Under MPI the verdict comes from `pfc serve` through mpirun's exit code.
+TEST_F(DemLostParticles, WarningsAreNoPlainSuccessOverTheMpiTransportEither) {
+  Spec s{"warn-mpi", shooting_script(20.0), "--lost-particles, warn"};
+  s.transport = "mpi";
+  const Result r = run(s);
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("dem: particles at the start 2, inserted 0, removed on request 0, lost 1, at the end 1"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("not a plain success (exit code 4)"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("MPI job of run"), std::string::npos) << "not reported as a failed job: " << r.output;
 }
 
 TEST_F(DemLostParticles, SettlingCaseLosesNothingAndStaysFarBelowTheSpeedLimit) {
