@@ -6,8 +6,12 @@
 #include <cmath>
 
 #include "pfc/core/user_error.hpp"
+#include "pfc/protocol/fields.hpp"
 
 namespace pfc::dem {
+namespace {
+using protocol::fields::ParticleState;
+}
 
 double BlowupGuard::default_max_speed(const Liggghts::Box& box, double window) {
   double extent = 0;
@@ -24,7 +28,7 @@ void BlowupGuard::check(const StateRows& state, std::uint64_t sync_point, double
   std::size_t at = 0;
   for (std::size_t i = 0; i < state.rows; ++i) {
     const double* r = state.row(i);
-    const double speed = std::sqrt(r[4] * r[4] + r[5] * r[5] + r[6] * r[6]);
+    const double speed = std::hypot(r[ParticleState::vx], r[ParticleState::vy], r[ParticleState::vz]);
     if (speed > fastest) {
       fastest = speed;
       at = i;
@@ -42,8 +46,9 @@ void BlowupGuard::check(const StateRows& state, std::uint64_t sync_point, double
       "limit of {:.6g} m/s{}; the fastest particle of the window before moved at {:.6g} m/s. Likely cause: {}. If "
       "such speeds are real in this case, raise the limit with `--max-speed` in the args of participant '{}' in the "
       "case file",
-      context_.participant, sync_point, time, time + context_.window, static_cast<long long>(r[0]), fastest, r[4], r[5],
-      r[6], r[1], r[2], r[3], max_speed_,
+      context_.participant, sync_point, time, time + context_.window, static_cast<long long>(r[ParticleState::tag]),
+      fastest, r[ParticleState::vx], r[ParticleState::vy], r[ParticleState::vz], r[ParticleState::x],
+      r[ParticleState::y], r[ParticleState::z], max_speed_,
       max_speed_ == default_max_speed(context_.box, context_.window)
           ? fmt::format(" (the default: the DEM box's largest extent per coupling window of {:.6g} s)",
                         context_.window)

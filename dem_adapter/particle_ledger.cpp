@@ -9,18 +9,25 @@
 #include <unordered_set>
 
 #include "pfc/core/user_error.hpp"
+#include "pfc/protocol/fields.hpp"
 
 namespace pfc::dem {
 namespace {
+using protocol::fields::ParticleState;
 constexpr const char* kAxis[3] = {"x", "y", "z"};
 constexpr std::size_t kShown = 3;  // lost particles described one by one in a message
 }  // namespace
+
+ParticleLedger::Last ParticleLedger::last_of(const double* r) {
+  return Last{{r[ParticleState::x], r[ParticleState::y], r[ParticleState::z]},
+              {r[ParticleState::vx], r[ParticleState::vy], r[ParticleState::vz]}};
+}
 
 void ParticleLedger::start(const StateRows& state) {
   last_.clear();
   for (std::size_t i = 0; i < state.rows; ++i) {
     const double* r = state.row(i);
-    last_[static_cast<int>(r[0])] = Last{{r[1], r[2], r[3]}, {r[4], r[5], r[6]}};
+    last_[static_cast<int>(r[ParticleState::tag])] = last_of(r);
   }
   at_start_ = now_ = last_.size();
 }
@@ -34,8 +41,8 @@ void ParticleLedger::update(const StateRows& state, std::uint64_t sync_point, do
   now.reserve(state.rows);
   for (std::size_t i = 0; i < state.rows; ++i) {
     const double* r = state.row(i);
-    const int tag = static_cast<int>(r[0]);
-    now[tag] = Last{{r[1], r[2], r[3]}, {r[4], r[5], r[6]}};
+    const int tag = static_cast<int>(r[ParticleState::tag]);
+    now[tag] = last_of(r);
     if (!last_.count(tag)) ++inserted_;
   }
   const std::unordered_set<int> requested(removed_this_window_.begin(), removed_this_window_.end());

@@ -25,7 +25,7 @@ namespace pfc::dem {
 
 enum class LostParticles { stop, warn };
 
-// A particle_state array [N, width]: tag, x, y, z, vx, vy, vz, ... per row.
+// A particle_state array [N, width] (columns: pfc/protocol/fields.hpp, ParticleState).
 struct StateRows {
   const double* values = nullptr;
   std::size_t rows = 0;
@@ -62,6 +62,7 @@ class ParticleLedger {
   struct Last {
     double x[3], v[3];
   };
+  static Last last_of(const double* row);  // a particle_state row's position and velocity
   std::string describe_lost(const std::vector<std::pair<int, Last>>& gone, std::uint64_t sync_point,
                             double time) const;
 

@@ -49,7 +49,7 @@ class ParticleCoupling {
   ParticleCoupling(const Foam::fvMesh& mesh, const Foam::dictionary& properties, double rho_f, double nu_f);
   ~ParticleCoupling();
 
-  // Reads a particle_state array [N, 9] (tag, x, y, z, vx, vy, vz, radius, density).
+  // Reads a particle_state array [N, 9] (its columns: pfc/protocol/fields.hpp).
   void set_particles(const double* state, std::size_t n);
   const ParticleSet& particles() const { return particles_; }
   // Drag coefficient of each particle [N s/m] from the last update_drag (0 outside the mesh).

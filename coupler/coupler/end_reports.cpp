@@ -33,7 +33,7 @@ int print_end_reports(const CaseConfig& config, const RunSummary& summary) {
   if (warnings > 0)
     std::printf("pfc: run '%s' went to its end, but with %d warning(s) from its participants (above): not a plain "
                 "success (exit code %d)\n",
-                config.name.c_str(), warnings, kFinishedWithWarnings);
+                config.name.c_str(), warnings, exit_code::kFinishedWithWarnings);
   std::fflush(stdout);
   return warnings;
 }
