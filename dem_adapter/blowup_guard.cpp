@@ -50,8 +50,7 @@ void BlowupGuard::check(const StateRows& state, std::uint64_t sync_point, double
       fastest, r[ParticleState::vx], r[ParticleState::vy], r[ParticleState::vz], r[ParticleState::x],
       r[ParticleState::y], r[ParticleState::z], max_speed_,
       max_speed_ == default_max_speed(context_.box, context_.window)
-          ? fmt::format(" (the default: the DEM box's largest extent per coupling window of {:.6g} s)",
-                        context_.window)
+          ? fmt::format(" (the default: the DEM box's largest extent per coupling window of {:.6g} s)", context_.window)
           : std::string(" (--max-speed)"),
       before,
       explicit_drag

@@ -22,9 +22,9 @@ class BlowupGuard {
  public:
   struct Context {
     std::string participant;
-    std::string coupling;   // explicit | implicit, for the likely cause
+    std::string coupling;  // explicit | implicit, for the likely cause
     Liggghts::Box box;
-    double window = 0;      // [s]
+    double window = 0;        // [s]
     double dem_timestep = 0;  // [s]
   };
   // max_speed [m/s]; 0: the default above.

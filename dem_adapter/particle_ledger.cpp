@@ -98,9 +98,10 @@ std::string ParticleLedger::describe_lost(const std::vector<std::pair<int, Last>
   for (std::size_t i = 0; i < std::min(gone.size(), kShown); ++i) {
     const auto& [tag, last] = gone[i];
     const double speed = std::sqrt(last.v[0] * last.v[0] + last.v[1] * last.v[1] + last.v[2] * last.v[2]);
-    text += fmt::format("; tag {} was last seen at the start of the window at x, y, z = {:.6g}, {:.6g}, {:.6g} m "
-                        "moving at v = {:.6g}, {:.6g}, {:.6g} m/s (speed {:.6g} m/s)",
-                        tag, last.x[0], last.x[1], last.x[2], last.v[0], last.v[1], last.v[2], speed);
+    text += fmt::format(
+        "; tag {} was last seen at the start of the window at x, y, z = {:.6g}, {:.6g}, {:.6g} m "
+        "moving at v = {:.6g}, {:.6g}, {:.6g} m/s (speed {:.6g} m/s)",
+        tag, last.x[0], last.x[1], last.x[2], last.v[0], last.v[1], last.v[2], speed);
     // Where it was heading: the first non-periodic face its straight path crosses.
     double exit_time = std::numeric_limits<double>::infinity();
     int exit_axis = -1;
@@ -116,19 +117,22 @@ std::string ParticleLedger::describe_lost(const std::vector<std::pair<int, Last>
       }
     }
     if (exit_axis >= 0 && exit_time <= 2 * context_.window)
-      text += fmt::format(", which takes it through the box's {}-{} face ({} = {:.6g} m) {:.3g} s later: LIGGGHTS "
-                          "deletes particles that cross a non-periodic boundary",
-                          kAxis[exit_axis], exit_high ? "high" : "low", kAxis[exit_axis],
-                          exit_high ? box.hi[exit_axis] : box.lo[exit_axis], exit_time);
+      text += fmt::format(
+          ", which takes it through the box's {}-{} face ({} = {:.6g} m) {:.3g} s later: LIGGGHTS "
+          "deletes particles that cross a non-periodic boundary",
+          kAxis[exit_axis], exit_high ? "high" : "low", kAxis[exit_axis],
+          exit_high ? box.hi[exit_axis] : box.lo[exit_axis], exit_time);
     else
-      text += ", not toward a face of the box within the window (deleted by a fix or command of the script, or "
-              "accelerated out of the box within the window)";
+      text +=
+          ", not toward a face of the box within the window (deleted by a fix or command of the script, or "
+          "accelerated out of the box within the window)";
   }
   if (gone.size() > kShown) text += fmt::format("; and {} more", gone.size() - kShown);
-  text += fmt::format(". The DEM box is [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] m. A particle thrown "
-                      "out of the box usually means an unstable coupling (e.g. explicit drag with a window above "
-                      "twice the particle relaxation time) or a wrong initial velocity or insertion",
-                      box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]);
+  text += fmt::format(
+      ". The DEM box is [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] x [{:.6g}, {:.6g}] m. A particle thrown "
+      "out of the box usually means an unstable coupling (e.g. explicit drag with a window above "
+      "twice the particle relaxation time) or a wrong initial velocity or insertion",
+      box.lo[0], box.hi[0], box.lo[1], box.hi[1], box.lo[2], box.hi[2]);
   return text;
 }
 
@@ -139,9 +143,10 @@ void ParticleLedger::add_to(protocol::EndReport& report) const {
   report.counters.emplace_back("lost", static_cast<double>(lost_));
   report.counters.emplace_back("at the end", static_cast<double>(now_));
   if (lost_ > 0)
-    report.warnings.push_back(fmt::format("LIGGGHTS lost {} particle(s) in {} window(s), the first in window {} (tag "
-                                          "{}); --lost-particles warn let the run go on (see this participant's log)",
-                                          lost_, windows_with_losses_, first_loss_window_, first_lost_tag_));
+    report.warnings.push_back(
+        fmt::format("LIGGGHTS lost {} particle(s) in {} window(s), the first in window {} (tag "
+                    "{}); --lost-particles warn let the run go on (see this participant's log)",
+                    lost_, windows_with_losses_, first_loss_window_, first_lost_tag_));
 }
 
 }  // namespace pfc::dem

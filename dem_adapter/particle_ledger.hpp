@@ -63,12 +63,11 @@ class ParticleLedger {
     double x[3], v[3];
   };
   static Last last_of(const double* row);  // a particle_state row's position and velocity
-  std::string describe_lost(const std::vector<std::pair<int, Last>>& gone, std::uint64_t sync_point,
-                            double time) const;
+  std::string describe_lost(const std::vector<std::pair<int, Last>>& gone, std::uint64_t sync_point, double time) const;
 
   Context context_;
   LostParticles policy_;
-  std::unordered_map<int, Last> last_;        // tag -> state in the last particle_state
+  std::unordered_map<int, Last> last_;  // tag -> state in the last particle_state
   std::vector<int> removed_this_window_;
   std::uint64_t at_start_ = 0, inserted_ = 0, removed_ = 0, lost_ = 0, now_ = 0;
   std::uint64_t windows_with_losses_ = 0, first_loss_window_ = 0;

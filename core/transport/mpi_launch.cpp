@@ -126,7 +126,8 @@ int launch_mpi(const LaunchRequest& request) {
                  "not finish, or mpirun itself stuck); pfc stopped it (transport.timeout in %s)\n",
                  config.transport.timeout, config.path.c_str());
   // pfc serve's verdict on a run that went to its end with warnings: its summary said why.
-  if (code != 0 && !(code == exit_code::kFinishedWithWarnings && !stopped)) {
+  const bool with_warnings = code == exit_code::kFinishedWithWarnings && !stopped;
+  if (code != 0 && !with_warnings) {
     std::ifstream in(mpirun_log);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::fprintf(stderr, "%s", text.c_str());
@@ -153,6 +154,7 @@ int launch_mpi(const LaunchRequest& request) {
     }
   }
   // mpirun's own code says only that some program failed; pfc's messages above say which.
+  if (with_warnings) return exit_code::kFinishedWithWarnings;
   return code == 0 ? exit_code::kSuccess : exit_code::kRunStopped;
 }
 

@@ -31,9 +31,10 @@ int print_end_reports(const CaseConfig& config, const RunSummary& summary) {
     warnings += static_cast<int>(report.warnings.size());
   }
   if (warnings > 0)
-    std::printf("pfc: run '%s' went to its end, but with %d warning(s) from its participants (above): not a plain "
-                "success (exit code %d)\n",
-                config.name.c_str(), warnings, exit_code::kFinishedWithWarnings);
+    std::printf(
+        "pfc: run '%s' went to its end, but with %d warning(s) from its participants (above): not a plain "
+        "success (exit code %d)\n",
+        config.name.c_str(), warnings, exit_code::kFinishedWithWarnings);
   std::fflush(stdout);
   return warnings;
 }

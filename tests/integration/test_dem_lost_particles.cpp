@@ -38,7 +38,7 @@ struct Spec {
       : name(std::move(name_)), script(std::move(script_)), dem_args(std::move(dem_args_)) {}
   std::string name;
   std::string script;
-  std::string dem_args;        // extra arguments of pfc-liggghts, YAML flow items
+  std::string dem_args;          // extra arguments of pfc-liggghts, YAML flow items
   double rho_f = 10, mu = 1e-4;  // the test fluid
   double window = 1e-3, end = 0.02;
   std::string transport = "zmq";
@@ -59,8 +59,10 @@ class DemLostParticles : public ::testing::Test {
   void TearDown() override {
     std::error_code ec;
     for (const auto& d : dirs_) {
-      if (!HasFailure()) fs::remove_all(d, ec);
-      else std::printf("[ kept     ] %s\n", d.c_str());
+      if (!HasFailure())
+        fs::remove_all(d, ec);
+      else
+        std::printf("[ kept     ] %s\n", d.c_str());
     }
   }
 
@@ -72,16 +74,20 @@ class DemLostParticles : public ::testing::Test {
     std::ofstream(dir / "in.liggghts") << s.script;
     char numbers[128];
     std::snprintf(numbers, sizeof numbers, "  window: %.17g\n  end: %.17g\n", s.window, s.end);
-    std::ofstream(dir / "case.yaml")
-        << "pfc_case: 1\nname: lost-" << s.name << "\ntime:\n" << numbers
-        << "transport:\n  type: " << s.transport << "\n  timeout: 20\n  connect_timeout: 60\n"
-        << "scheme:\n  order: [dem, fluid]\ntrace:\n  enabled: false\nparticipants:\n"
-        << "  - name: dem\n    role: dem\n    executable: " << kBin << "/pfc-liggghts\n"
-        << "    args: [--script, in.liggghts" << (s.dem_args.empty() ? "" : ", " + s.dem_args) << "]\n"
-        << "    dt: 1.0e-5\n    offers: [particle_state]\n    needs: [particle_forces]\n"
-        << "  - name: fluid\n    role: fluid\n    executable: " << kBin << "/pfc-stokes-fluid\n"
-        << "    args: [--rho, \"" << s.rho_f << "\", --mu, \"" << s.mu << "\", --gravity, \"0,0,-9.81\"]\n"
-        << "    dt: " << s.window << "\n    offers: [particle_forces]\n    needs: [particle_state]\n";
+    std::ofstream(dir / "case.yaml") << "pfc_case: 1\nname: lost-" << s.name << "\ntime:\n"
+                                     << numbers << "transport:\n  type: " << s.transport
+                                     << "\n  timeout: 20\n  connect_timeout: 60\n"
+                                     << "scheme:\n  order: [dem, fluid]\ntrace:\n  enabled: false\nparticipants:\n"
+                                     << "  - name: dem\n    role: dem\n    executable: " << kBin << "/pfc-liggghts\n"
+                                     << "    args: [--script, in.liggghts"
+                                     << (s.dem_args.empty() ? "" : ", " + s.dem_args) << "]\n"
+                                     << "    dt: 1.0e-5\n    offers: [particle_state]\n    needs: [particle_forces]\n"
+                                     << "  - name: fluid\n    role: fluid\n    executable: " << kBin
+                                     << "/pfc-stokes-fluid\n"
+                                     << "    args: [--rho, \"" << s.rho_f << "\", --mu, \"" << s.mu
+                                     << "\", --gravity, \"0,0,-9.81\"]\n"
+                                     << "    dt: " << s.window
+                                     << "\n    offers: [particle_forces]\n    needs: [particle_state]\n";
     const std::string cmd = "timeout 300 " + kBin + "/pfc run --no-progress " + (dir / "case.yaml").string() + " > " +
                             (dir / "pfc.out").string() + " 2>&1";
     const int status = std::system(cmd.c_str());
@@ -107,7 +113,8 @@ std::string shooting_script(double speed) {
                   "set             atom * diameter 1.0e-4 density 3000\n"
                   "velocity        all set 0.0 0.0 0.0\n"
                   "group           shot id 2\n"
-                  "velocity        shot set 0.0 0.0 " + std::to_string(speed) + "\n");
+                  "velocity        shot set 0.0 0.0 " +
+                      std::to_string(speed) + "\n");
 }
 
 }  // namespace
@@ -165,8 +172,8 @@ TEST_F(DemLostParticles, SettlingCaseLosesNothingAndStaysFarBelowTheSpeedLimit) 
       << r.output;
   // The default limit: the box's largest extent (50 mm) per window (1 ms).
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.output, m,
-                                std::regex(R"(largest particle speed \[m/s\] ([-+.eE0-9]+), limit \(--max-speed\) ([-+.eE0-9]+))")))
+  ASSERT_TRUE(std::regex_search(
+      r.output, m, std::regex(R"(largest particle speed \[m/s\] ([-+.eE0-9]+), limit \(--max-speed\) ([-+.eE0-9]+))")))
       << r.output;
   EXPECT_DOUBLE_EQ(std::stod(m[2]), 50.0);
   EXPECT_GT(std::stod(m[1]), 0.1);  // settling toward 0.163 m/s

@@ -24,7 +24,9 @@ bool solvers_built() {
   return fs::exists(fs::path(PFC_BIN_DIR) / "pfcFluidFoam") && fs::exists(fs::path(PFC_BIN_DIR) / "pfc-liggghts");
 }
 
-fs::path stability_case(const std::string& tag) { return copy_case_inputs("stability_explicit_drag", tag, {"case.yaml"}); }
+fs::path stability_case(const std::string& tag) {
+  return copy_case_inputs("stability_explicit_drag", tag, {"case.yaml"});
+}
 
 // The case with implicit drag: the fluid's coupling key, the DEM's force fix and
 // argument, and the field in the case file.
@@ -88,7 +90,8 @@ TEST(StabilityExplicitDrag, SameCaseImplicitSettlesAtTheStokesVelocityWithin1Per
       << r.output;
   // Reported, never refused: window / tau_p is 6 here too.
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.output, m, std::regex(R"(largest window / tau_p \(implicit drag: no limit\) ([0-9.]+))")))
+  ASSERT_TRUE(
+      std::regex_search(r.output, m, std::regex(R"(largest window / tau_p \(implicit drag: no limit\) ([0-9.]+))")))
       << r.output;
   EXPECT_NEAR(std::stod(m[1]), 6.0, 0.01);
   std::istringstream rows(read_file(dir / "dem" / "particle_velocity.txt"));
@@ -98,8 +101,9 @@ TEST(StabilityExplicitDrag, SameCaseImplicitSettlesAtTheStokesVelocityWithin1Per
   double t = 0, y = 0, vy = 0;
   std::istringstream(last) >> t >> y >> vy;
   const double v_t = (kRhoP - kRhoF) * kG * kD * kD / (18 * kMu);  // Stokes, the case's drag law
-  std::printf("[ measured ] water, 10 ms windows, implicit: v(%.3g s) = %.7g m/s, Stokes v_t = %.7g m/s, error %+.3f %%\n",
-              t, -vy, v_t, 100 * (-vy / v_t - 1));
+  std::printf(
+      "[ measured ] water, 10 ms windows, implicit: v(%.3g s) = %.7g m/s, Stokes v_t = %.7g m/s, error %+.3f %%\n", t,
+      -vy, v_t, 100 * (-vy / v_t - 1));
   EXPECT_GT(t, 0.19);
   EXPECT_NEAR(-vy, v_t, 0.01 * v_t);
 }

@@ -23,7 +23,8 @@ EndReport decode_end_report(const std::string& text) {
     const auto j = nlohmann::json::parse(text);
     if (!j.is_object()) throw DecodeError("the bye's end report is not a JSON object: " + text);
     if (j.contains("counters"))
-      for (const auto& c : j.at("counters")) report.counters.emplace_back(c.at(0).get<std::string>(), c.at(1).get<double>());
+      for (const auto& c : j.at("counters"))
+        report.counters.emplace_back(c.at(0).get<std::string>(), c.at(1).get<double>());
     if (j.contains("notes")) report.notes = j.at("notes").get<std::vector<std::string>>();
     if (j.contains("warnings")) report.warnings = j.at("warnings").get<std::vector<std::string>>();
   } catch (const nlohmann::json::exception& e) {
