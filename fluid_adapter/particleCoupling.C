@@ -55,12 +55,14 @@ void ParticleCoupling::set_particles(const double* state, std::size_t n) {
   particles_.x.resize(n);
   particles_.v.resize(n);
   particles_.r.resize(n);
+  particles_.density.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double* row = state + ParticleState::width * i;
     particles_.tag[i] = row[ParticleState::tag];
     particles_.x[i] = Foam::vector(row[ParticleState::x], row[ParticleState::y], row[ParticleState::z]);
     particles_.v[i] = Foam::vector(row[ParticleState::vx], row[ParticleState::vy], row[ParticleState::vz]);
     particles_.r[i] = row[ParticleState::radius];
+    particles_.density[i] = row[ParticleState::density];
   }
 }
 

@@ -5,7 +5,7 @@ solves the volume-averaged incompressible Navier-Stokes equations of model A
 (He, Bayly & Hassanpour eqs. 1-2) with PIMPLE on the case's own mesh, and
 couples to the DEM through the pfc coupler (the fields: protocols/fields.md,
 in code pfc/protocol/fields.hpp):
-  receives  particle_state  [N, 8]  (tag, x, v, radius)
+  receives  particle_state  [N, 9]  (tag, x, v, radius, density)
   sends     particle_forces [N, 3]  (drag + pressure gradient, or pressure
             gradient only with particle_drag_implicit [N, 4] = Ksl, uf)
             particle_removals [M] (tags of particles outside the mesh, with
@@ -31,6 +31,7 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "zeroGradientFvPatchFields.H"
 
 #include "couplingMonitor.H"
+#include "explicitDragLimit.H"
 #include "particleCoupling.H"
 #include "pfc/client/participant.hpp"
 #include "pfc/core/exit_codes.hpp"
@@ -155,6 +156,8 @@ int main(int argc, char *argv[])
             << ", void fraction model " << coupling.void_fraction_model_name().c_str()
             << ", " << couplingMode << " drag, " << welcome.substeps << " fluid step(s) per window" << nl << endl;
 
+        pfc::fluid::ExplicitDragLimit dragLimit({participant->name(), couplingProperties.objectPath().c_str(),
+                                                  coupling.drag_law_name(), welcome.window, !implicitDrag});
         pfc::fluid::CouplingMonitor monitor((runTime.globalPath()/"postProcessing"/"pfc"/"monitors.csv"));
         std::vector<double> forces, implicitColumns;
         pfc::client::Window w;
@@ -246,6 +249,12 @@ int main(int argc, char *argv[])
             if (!bad.empty())
                 throw pfc::UserError(fmt::format("participant 'fluid' computed a non-finite value in field "
                                                  "{} at sync point {}: {}", ParticleForces::name, w.index, bad));
+            // Explicit drag beyond its stability limit stops here, before these forces are sent.
+            const std::string dragWarning = dragLimit.check(ps, coupling.ksl(), w.index, w.time);
+            if (!dragWarning.empty()) Warning<< dragWarning.c_str() << endl;
+            pfc::protocol::EndReport endReport;
+            dragLimit.add_to(endReport);
+            participant->set_end_report(std::move(endReport));
             double drop = 0;
             if (dropPatches.size() == 2)
                 drop = rhoFluid.value()*(patchMean(p, dropPatches[0]) - patchMean(p, dropPatches[1]));

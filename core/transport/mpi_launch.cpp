@@ -125,7 +125,9 @@ int launch_mpi(const LaunchRequest& request) {
                  "pfc: the run had failed, but the MPI job was still running %g s later (a participant that does "
                  "not finish, or mpirun itself stuck); pfc stopped it (transport.timeout in %s)\n",
                  config.transport.timeout, config.path.c_str());
-  if (code != 0) {
+  // pfc serve's verdict on a run that went to its end with warnings: its summary said why.
+  const bool with_warnings = code == exit_code::kFinishedWithWarnings && !stopped;
+  if (code != 0 && !with_warnings) {
     std::ifstream in(mpirun_log);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::fprintf(stderr, "%s", text.c_str());
@@ -152,6 +154,7 @@ int launch_mpi(const LaunchRequest& request) {
     }
   }
   // mpirun's own code says only that some program failed; pfc's messages above say which.
+  if (with_warnings) return exit_code::kFinishedWithWarnings;
   return code == 0 ? exit_code::kSuccess : exit_code::kRunStopped;
 }
 

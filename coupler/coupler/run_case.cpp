@@ -11,7 +11,9 @@
 #include <memory>
 
 #include "pfc/coupler/coupler.hpp"
+#include "pfc/coupler/end_reports.hpp"
 #include "pfc/coupler/progress_display.hpp"
+#include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/trace/trace_writer.hpp"
 #include "pfc/transport/launch.hpp"
@@ -81,9 +83,10 @@ void run_setup(const CaseConfig& config) {
 }
 
 // The coupler in this process: the trace, the progress display, the summary
-// or the failure. True when the run succeeded.
+// or the failure. True when the run went to its end; `warnings`: how many its
+// participants reported (end_reports.hpp).
 bool run_coupler(const CaseConfig& config, const RunOptions& options, transport::HubTransport& hub,
-                 const transport::ProcessWatch& watch, const std::atomic<int>* stop_signal) {
+                 const transport::ProcessWatch& watch, const std::atomic<int>* stop_signal, int& warnings) {
   auto trace = open_trace(config);
   ProgressDisplay display(stdout, options.progress);
   Coupler coupler(config, hub, trace.get(), watch, [&](const Progress& pr) { display.update(pr); });
@@ -93,6 +96,7 @@ bool run_coupler(const CaseConfig& config, const RunOptions& options, transport:
     display.finish();
     trace.reset();
     print_summary(config, summary);
+    warnings = print_end_reports(config, summary);
     return true;
   } catch (const UserError& e) {
     display.finish();
@@ -111,6 +115,7 @@ std::string run_directory(const CaseConfig& config) { return (fs::path(config.di
 int run_case(const CaseConfig& config, const RunOptions& options) {
   fs::create_directories(fs::path(run_directory(config)) / "logs");
   run_setup(config);
+  int warnings = 0;
   const transport::LaunchRequest request{
       config,
       run_directory(config),
@@ -121,14 +126,17 @@ int run_case(const CaseConfig& config, const RunOptions& options) {
        {"PFC_TIMEOUT", fmt::format("{}", config.transport.timeout)}},
       [&](const std::string& name) { return log_path(config, name); },
       [&](transport::HubTransport& hub, const transport::ProcessWatch& watch) {
-        return run_coupler(config, options, hub, watch, nullptr);
+        return run_coupler(config, options, hub, watch, nullptr, warnings);
       }};
   const auto& factory = transport::find_transport(config.transport.type);
   if (!factory.launch)
     throw UserError(fmt::format("transport '{}' of {} does not start runs itself: start `pfc serve {}` and the "
                                 "participants as its documentation says",
                                 factory.name, config.path, config.path));
-  return factory.launch(request);
+  const int status = factory.launch(request);
+  // A run that went to its end with warnings is not a plain success (with a
+  // launch that runs the coupler elsewhere, `pfc serve` gave that code itself).
+  return status == exit_code::kSuccess && warnings > 0 ? exit_code::kFinishedWithWarnings : status;
 }
 
 // The coupler as one program of a job its transport started (`pfc serve CASE`).
@@ -140,7 +148,9 @@ int serve_case(const CaseConfig& config, const RunOptions& options) {
   // the coupler then still records what has arrived and flushes the trace.
   static std::atomic<int> stop_signal{0};
   std::signal(SIGTERM, [](int signal) { stop_signal = signal; });
-  return run_coupler(config, options, *hub, {}, &stop_signal) ? 0 : 1;
+  int warnings = 0;
+  if (!run_coupler(config, options, *hub, {}, &stop_signal, warnings)) return exit_code::kRunStopped;
+  return warnings > 0 ? exit_code::kFinishedWithWarnings : exit_code::kSuccess;
 }
 
 }  // namespace pfc::coupler

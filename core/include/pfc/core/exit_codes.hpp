@@ -23,6 +23,11 @@ inline constexpr int kUserError = 2;
 // malformed message on the wire. The message says so; report it with the logs.
 inline constexpr int kInternalError = 3;
 
+// pfc run: the run went to its end, but a participant reported warnings in its
+// end report (e.g. particles LIGGGHTS lost, with pfc-liggghts --lost-particles
+// warn): not a plain success. The summary lists them.
+inline constexpr int kFinishedWithWarnings = 4;
+
 // For a command line that did not parse (CLI11's CLI::ParseError): prints the
 // message (or the --help text) as CLI11 does; an error is a user error, help
 // is success. A template, so that this header needs no CLI11.

@@ -37,6 +37,7 @@ struct RunSummary {
   // counted), as the producers' acks report them; none passes the coupler.
   std::uint64_t bytes_exchanged = 0;
   std::vector<std::uint64_t> bytes_per_field;  // by field id
+  std::vector<std::string> end_reports;        // by participant: the payload of its bye (protocol/end_report.hpp)
 };
 
 class Coupler {

@@ -34,8 +34,8 @@ struct ParticleState {
   static constexpr const char* producer = "dem";
   static constexpr const char* consumers = "fluid";
   static constexpr Layout layout = Layout::particle_rows;
-  enum Column : std::size_t { tag, x, y, z, vx, vy, vz, radius, width };
-  static constexpr const char* columns[width] = {"tag", "x", "y", "z", "vx", "vy", "vz", "radius"};
+  enum Column : std::size_t { tag, x, y, z, vx, vy, vz, radius, density, width };
+  static constexpr const char* columns[width] = {"tag", "x", "y", "z", "vx", "vy", "vz", "radius", "density"};
 };
 
 struct ParticleForces {
