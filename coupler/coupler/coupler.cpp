@@ -176,9 +176,9 @@ struct Coupler::State {
   [[noreturn]] void fail(const std::string& message) {
     if (!shutting_down || current != protocol::kNoSyncPoint) {
       shutting_down = true;
-      // Everyone is told, also a participant that has not said hello yet: in
-      // an MPI job it would otherwise wait for its welcome, and the job's
-      // MPI_Finalize for it.
+      // Everyone is told, also a participant that has not said hello yet: it
+      // would otherwise wait for its welcome, and a job launcher that waits
+      // for every program of the job would wait for it (docs/architecture.md).
       for (std::size_t p = 0; p < n; ++p)
         if (!said_bye[p]) {
           try {
