@@ -53,12 +53,12 @@
 #include "pfc/client/participant.hpp"
 #include "pfc/core/case_config.hpp"
 #include "pfc/core/user_error.hpp"
-#include "pfc/transport/child_processes.hpp"
-#include "pfc/transport/frame_memory.hpp"
 #include "pfc/coupler/coupler.hpp"
 #include "pfc/protocol/codec.hpp"
 #include "pfc/trace/trace_writer.hpp"
+#include "pfc/transport/child_processes.hpp"
 #include "pfc/transport/frame.hpp"
+#include "pfc/transport/frame_memory.hpp"
 #include "pfc/transport/transport_registry.hpp"
 
 namespace fs = std::filesystem;

@@ -13,6 +13,8 @@ openfoam_add_application(pfcFluidFoam
   INCLUDES finiteVolume meshTools
   LIBS finiteVolume meshTools pfc_client pfc_particle_fluid)
 target_include_directories(pfcFluidFoam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# OpenFOAM's run-time folder (etc/controlDict), for runs without its bashrc.
+target_compile_definitions(pfcFluidFoam PRIVATE PFC_OPENFOAM_PROJECT_DIR="${OpenFOAM_PROJECT_DIR}")
 # OpenFOAM headers are noisy under the project's warnings; its .C files use
 # C-style casts and implicit conversions throughout.
 target_compile_options(pfcFluidFoam PRIVATE -Wno-unused-parameter)

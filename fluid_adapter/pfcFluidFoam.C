@@ -47,12 +47,13 @@ using pfc::protocol::fields::ParticleRemovals;
 using pfc::protocol::fields::ParticleState;
 
 // OpenFOAM programs need its environment (WM_PROJECT_DIR for etc/controlDict);
-// set the Debian install's when the caller did not source its bashrc.
+// set the one found at build time (cmake/FindOpenFOAM.cmake) when the caller
+// did not source its bashrc.
 void ensureOpenFOAMEnvironment()
 {
     if (!std::getenv("WM_PROJECT_DIR"))
     {
-        ::setenv("WM_PROJECT_DIR", "/usr/share/openfoam", 1);
+        ::setenv("WM_PROJECT_DIR", PFC_OPENFOAM_PROJECT_DIR, 1);
     }
     if (!std::getenv("WM_PROJECT")) ::setenv("WM_PROJECT", "OpenFOAM", 1);
     if (!std::getenv("WM_PROJECT_VERSION")) ::setenv("WM_PROJECT_VERSION", "v1912", 1);

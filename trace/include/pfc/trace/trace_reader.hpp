@@ -19,7 +19,7 @@ class TraceReader {
   TraceReader& operator=(const TraceReader&) = delete;
 
   const TraceMetadata& metadata() const;
-  std::size_t size() const;                           // number of messages
+  std::size_t size() const;  // number of messages
   const protocol::Header& header(std::size_t i) const;
   std::vector<std::byte> payload(std::size_t i) const;  // bytes of message i
 
