@@ -56,13 +56,20 @@ Options parse(int argc, char** argv) {
     const std::string a = argv[i];
     if (i + 1 >= argc) usage("missing value after " + a);
     const std::string v = argv[++i];
-    if (a == "--script") o.script = v;
-    else if (a == "--forces") o.forces = v;
-    else if (a == "--steps") o.steps = std::atoll(v.c_str());
-    else if (a == "--log") o.log = v;
-    else if (a == "--screen") o.screen = v;
-    else if (a == "--final-state") o.final_state = v;
-    else usage("unknown argument " + a);
+    if (a == "--script")
+      o.script = v;
+    else if (a == "--forces")
+      o.forces = v;
+    else if (a == "--steps")
+      o.steps = std::atoll(v.c_str());
+    else if (a == "--log")
+      o.log = v;
+    else if (a == "--screen")
+      o.screen = v;
+    else if (a == "--final-state")
+      o.final_state = v;
+    else
+      usage("unknown argument " + a);
   }
   if (o.script.empty() || o.forces.empty() || o.steps <= 0) usage("--script, --forces and --steps N > 0 are required");
   return o;
@@ -154,8 +161,8 @@ int main(int argc, char** argv) {
     const double seconds_loop = seconds_since(loop);
     std::printf(
         "bench-liggghts-alone: windows %lld steps %lld seconds_loop %.6f seconds_liggghts %.6f seconds_forces %.6f\n",
-                static_cast<long long>(forces.windows), static_cast<long long>(forces.windows * o.steps), seconds_loop,
-                seconds_liggghts, seconds_forces);
+        static_cast<long long>(forces.windows), static_cast<long long>(forces.windows * o.steps), seconds_loop,
+        seconds_liggghts, seconds_forces);
 
     if (!o.final_state.empty()) {
       TagTable x(max_tag, 3), v(max_tag, 3);

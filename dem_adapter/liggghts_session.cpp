@@ -46,8 +46,8 @@ Liggghts::Liggghts(const LiggghtsOptions& options) : options_(options) {
   lmp_ = lmp;
   // The screen, line buffered so that an error message written just before an
   // MPI_Abort is not lost in a buffer. LIGGGHTS closes it at the end.
-  std::FILE* out = options_.screen_file == "-" ? ::fdopen(::dup(STDOUT_FILENO), "w")
-                                               : std::fopen(options_.screen_file.c_str(), "w");
+  std::FILE* out =
+      options_.screen_file == "-" ? ::fdopen(::dup(STDOUT_FILENO), "w") : std::fopen(options_.screen_file.c_str(), "w");
   if (!out) {
     delete lmp;
     lmp_ = nullptr;
@@ -113,7 +113,8 @@ void Liggghts::delete_particles(const std::vector<int>& tags) {
   constexpr std::size_t kIdsPerLine = 200;
   for (std::size_t first = 0; first < tags.size(); first += kIdsPerLine) {
     std::string line = "group pfc_removed id";
-    for (std::size_t i = first; i < std::min(tags.size(), first + kIdsPerLine); ++i) line += fmt::format(" {}", tags[i]);
+    for (std::size_t i = first; i < std::min(tags.size(), first + kIdsPerLine); ++i)
+      line += fmt::format(" {}", tags[i]);
     lmp->input->one(line.c_str());
   }
   lmp->input->one("delete_atoms group pfc_removed compress no");

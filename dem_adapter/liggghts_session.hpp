@@ -52,11 +52,11 @@ class Liggghts {
   Liggghts(const Liggghts&) = delete;
   Liggghts& operator=(const Liggghts&) = delete;
 
-  double timestep() const;    // update->dt [s]
-  long long step() const;     // update->ntimestep
-  double time() const;        // simulated time [s]
-  long long natoms() const;   // atom->natoms (not current right after atoms were lost)
-  int max_tag() const;        // largest particle tag in use (0 without particles)
+  double timestep() const;   // update->dt [s]
+  long long step() const;    // update->ntimestep
+  double time() const;       // simulated time [s]
+  long long natoms() const;  // atom->natoms (not current right after atoms were lost)
+  int max_tag() const;       // largest particle tag in use (0 without particles)
 
   // The simulation box (domain->boxlo/boxhi) [m] and which of x, y, z are periodic.
   struct Box {
@@ -84,7 +84,6 @@ class Liggghts {
   // Deletes the particles with these tags (`group ... id` + `delete_atoms group
   // ... compress no`: the other particles keep their tags). Unknown tags are skipped.
   void delete_particles(const std::vector<int>& tags);
-
 
  private:
   LiggghtsOptions options_;

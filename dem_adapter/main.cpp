@@ -7,9 +7,9 @@
 //      after checking that no particle was lost (particle_ledger.hpp) or blew up
 //      (blowup_guard.hpp).
 // What the script must contain and what is exchanged: docs/dem-adapter.md.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <mpi.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -163,9 +163,9 @@ const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
 
 class DemAdapter {
  public:
-  DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling,
-             bool remove_outside, const pfc::client::ConnectOptions& connect, double chunk_seconds,
-             const std::string& timings_file, pfc::dem::LostParticles lost_particles, double max_speed)
+  DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling, bool remove_outside,
+             const pfc::client::ConnectOptions& connect, double chunk_seconds, const std::string& timings_file,
+             pfc::dem::LostParticles lost_particles, double max_speed)
       : p_(participant),
         lmp_(lmp),
         script_(script),
@@ -204,10 +204,11 @@ class DemAdapter {
 
   void run() {
     const auto& w0 = p_.welcome();
-    std::printf("pfc-liggghts '%s': script %s, %s coupling, DEM timestep %.9g s, %d DEM steps per window of %.9g s, "
-                "%lld particles (max tag %d) at t = %.9g s\n",
-                p_.name().c_str(), script_.c_str(), implicit() ? "implicit" : "explicit", lmp_.timestep(),
-                w0.substeps, w0.window, lmp_.natoms(), lmp_.max_tag(), lmp_.time());
+    std::printf(
+        "pfc-liggghts '%s': script %s, %s coupling, DEM timestep %.9g s, %d DEM steps per window of %.9g s, "
+        "%lld particles (max tag %d) at t = %.9g s\n",
+        p_.name().c_str(), script_.c_str(), implicit() ? "implicit" : "explicit", lmp_.timestep(), w0.substeps,
+        w0.window, lmp_.natoms(), lmp_.max_tag(), lmp_.time());
     std::fflush(stdout);
     pfc::client::Window w;
     const auto started = Clock::now();
@@ -244,11 +245,11 @@ class DemAdapter {
       adapter_seconds_ += t.seconds_adapter;
       ++windows_;
     }
-    std::printf("pfc-liggghts '%s': %llu windows, %lld DEM steps, %zu particles at the end (max tag %d); "
-                "%.3f s in all: %.3f s in LIGGGHTS runs (%llu of them), %.3f s applying and gathering particle data\n",
-                p_.name().c_str(), static_cast<unsigned long long>(windows_), steps_, sent_tags_.size(),
-                lmp_.max_tag(), seconds_since(started), run_seconds_, static_cast<unsigned long long>(runs_),
-                adapter_seconds_);
+    std::printf(
+        "pfc-liggghts '%s': %llu windows, %lld DEM steps, %zu particles at the end (max tag %d); "
+        "%.3f s in all: %.3f s in LIGGGHTS runs (%llu of them), %.3f s applying and gathering particle data\n",
+        p_.name().c_str(), static_cast<unsigned long long>(windows_), steps_, sent_tags_.size(), lmp_.max_tag(),
+        seconds_since(started), run_seconds_, static_cast<unsigned long long>(runs_), adapter_seconds_);
   }
 
  private:
@@ -353,27 +354,30 @@ class DemAdapter {
   void remove_particles(const pfc::client::FieldView& view, const pfc::client::Window& w) {
     const auto& h = *view.header;
     if (h.element_type != pfc::protocol::ElementType::f64 || h.rank != 1)
-      throw UserError(fmt::format("participant '{}': field {} received at sync point {} is not f64 [M] (particle "
-                                  "tags, protocols/fields.md)",
-                                  p_.name(), ParticleRemovals::name, w.index));
+      throw UserError(
+          fmt::format("participant '{}': field {} received at sync point {} is not f64 [M] (particle "
+                      "tags, protocols/fields.md)",
+                      p_.name(), ParticleRemovals::name, w.index));
     std::vector<int> tags;
     const int max_tag = lmp_.max_tag();
     for (std::uint64_t i = 0; i < h.shape[0]; ++i) {
       const double t = view.f64()[i];
       if (!(std::isfinite(t) && t >= 1 && t == std::floor(t)))
-        throw UserError(fmt::format("participant '{}': field {} received at sync point {} holds {} in row {}, not a "
-                                    "particle tag",
-                                    p_.name(), ParticleRemovals::name, w.index, t, i));
+        throw UserError(
+            fmt::format("participant '{}': field {} received at sync point {} holds {} in row {}, not a "
+                        "particle tag",
+                        p_.name(), ParticleRemovals::name, w.index, t, i));
       if (t <= max_tag) tags.push_back(static_cast<int>(t));
     }
     if (tags.empty()) return;
     lmp_.delete_particles(tags);
     ledger_.removed_on_request(tags);
     removed_ += tags.size();
-    std::printf("pfc-liggghts '%s': window %llu (t = %.9g s): removed %zu particle(s) outside the fluid mesh "
-                "(%llu so far), %lld left\n",
-                p_.name().c_str(), static_cast<unsigned long long>(w.index), w.time, tags.size(),
-                static_cast<unsigned long long>(removed_), lmp_.natoms());
+    std::printf(
+        "pfc-liggghts '%s': window %llu (t = %.9g s): removed %zu particle(s) outside the fluid mesh "
+        "(%llu so far), %lld left\n",
+        p_.name().c_str(), static_cast<unsigned long long>(w.index), w.time, tags.size(),
+        static_cast<unsigned long long>(removed_), lmp_.natoms());
     std::fflush(stdout);
   }
 
@@ -433,8 +437,8 @@ class DemAdapter {
               "participant '{}': particle_state to send at sync point {} (t = {:.9g} s) holds {} in {} of particle "
               "tag {} (x, y, z = {:.6g}, {:.6g}, {:.6g}; v = {:.6g}, {:.6g}, {:.6g}); LIGGGHTS diverged: check the "
               "DEM timestep {:.6g} s against the contact stiffness, and the forces the fluid sent",
-              p_.name(), w.index, w.time, kind_of(row[c]), ParticleState::columns[c], tag, x[0], x[1], x[2],
-              v[0], v[1], v[2], lmp_.timestep()));
+              p_.name(), w.index, w.time, kind_of(row[c]), ParticleState::columns[c], tag, x[0], x[1], x[2], v[0], v[1],
+              v[2], lmp_.timestep()));
       state_.insert(state_.end(), row, row + ParticleState::width);
       sent_tags_.push_back(tag);
     }
@@ -547,10 +551,11 @@ int main(int argc, char** argv) {
     // 1. The script's text, before any LAMMPS object exists.
     pfc::dem::check_script(script, {coupling, substeps_from_case(report.connect)});
     if (!check_only && !report.connect)
-      throw UserError(fmt::format("the script {} passed the checks, but PFC_PARTICIPANT is not set: pfc-liggghts is a "
-                                  "participant of a coupled run, started by `pfc run CASE` from the case file; to "
-                                  "check a script alone, add --check",
-                                  script));
+      throw UserError(
+          fmt::format("the script {} passed the checks, but PFC_PARTICIPANT is not set: pfc-liggghts is a "
+                      "participant of a coupled run, started by `pfc run CASE` from the case file; to "
+                      "check a script alone, add --check",
+                      script));
 
     // 2. LIGGGHTS runs the script (before connecting: a long setup counts against
     //    transport.connect_timeout, not the silence timeout of a window).

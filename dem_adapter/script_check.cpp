@@ -22,8 +22,10 @@ std::vector<std::string> split_words(const std::string& text) {
   char quote = 0;
   for (char c : text) {
     if (quote) {
-      if (c == quote) quote = 0;
-      else word += c;
+      if (c == quote)
+        quote = 0;
+      else
+        word += c;
       continue;
     }
     if (c == '#') break;
@@ -45,15 +47,15 @@ std::vector<std::string> split_words(const std::string& text) {
   return words;
 }
 
-void read_into(const std::string& path, int depth, std::vector<ScriptCommand>& out,
-               std::set<std::string>& open_files) {
+void read_into(const std::string& path, int depth, std::vector<ScriptCommand>& out, std::set<std::string>& open_files) {
   std::ifstream in(path);
   if (!in) {
     std::error_code ec;
     const auto absolute = std::filesystem::absolute(path, ec);
-    throw UserError(fmt::format("LIGGGHTS script '{}' (= '{}') cannot be read: {}; check --script in the "
-                                "participant's args (relative paths start at its working directory)",
-                                path, absolute.string(), std::strerror(errno)));
+    throw UserError(
+        fmt::format("LIGGGHTS script '{}' (= '{}') cannot be read: {}; check --script in the "
+                    "participant's args (relative paths start at its working directory)",
+                    path, absolute.string(), std::strerror(errno)));
   }
   open_files.insert(path);
   std::string line, command;
@@ -74,8 +76,8 @@ void read_into(const std::string& path, int depth, std::vector<ScriptCommand>& o
     command.clear();
     if (c.words.empty()) continue;
     // A literal include is followed; one built from variables cannot be.
-    if (c.words[0] == "include" && c.words.size() >= 2 && c.words[1].find('$') == std::string::npos &&
-        depth < 16 && !open_files.count(c.words[1]) && std::filesystem::is_regular_file(c.words[1])) {
+    if (c.words[0] == "include" && c.words.size() >= 2 && c.words[1].find('$') == std::string::npos && depth < 16 &&
+        !open_files.count(c.words[1]) && std::filesystem::is_regular_file(c.words[1])) {
       out.push_back(c);
       read_into(c.words[1], depth + 1, out, open_files);
       continue;
@@ -133,9 +135,8 @@ void check_script(const std::string& path, const ScriptCheckOptions& options) {
       box = &c;
       break;
     }
-  const std::string before_box =
-      box ? fmt::format("before line {} (`{}`)", box->line, box->text())
-          : std::string("before the box is defined (create_box, read_data or read_restart)");
+  const std::string before_box = box ? fmt::format("before line {} (`{}`)", box->line, box->text())
+                                     : std::string("before the box is defined (create_box, read_data or read_restart)");
 
   // 1. atom_modify map array: particles are found by tag (atom->map).
   const ScriptCommand* map_array = nullptr;
@@ -182,9 +183,10 @@ void check_script(const std::string& path, const ScriptCheckOptions& options) {
           "(data_liggghts_to_of / data_of_to_liggghts), which needs `couple_every N mpi`",
           where(c), c.text(), fmt::format("fix {} {} couple/cfd couple_every {} mpi", c.words[1], c.words[2], every)));
     for (std::size_t i = 1; i < couple.size(); ++i)
-      problems.push_back(fmt::format("{}: a second `fix ... couple/cfd` (`{}`; the first is at {}): remove it; "
-                                     "LIGGGHTS allows one",
-                                     where(*couple[i]), couple[i]->text(), where(c)));
+      problems.push_back(
+          fmt::format("{}: a second `fix ... couple/cfd` (`{}`; the first is at {}): remove it; "
+                      "LIGGGHTS allows one",
+                      where(*couple[i]), couple[i]->text(), where(c)));
   }
 
   // 3. The force fix for the coupling mode.
@@ -195,8 +197,8 @@ void check_script(const std::string& path, const ScriptCheckOptions& options) {
     if (is_fix(c, "couple/cfd/force/implicit") && !implicit_fix) implicit_fix = &c;
   }
   const std::string after_couple =
-      couple.empty() ? std::string("after it") : fmt::format("after line {} (`{}`)", couple.front()->line,
-                                                             couple.front()->text());
+      couple.empty() ? std::string("after it")
+                     : fmt::format("after line {} (`{}`)", couple.front()->line, couple.front()->text());
   const std::string force_id = free_fix_id(commands, {"cfd_force", "pfc_cfd_force"});
   if (explicit_fix && implicit_fix) {
     const ScriptCommand& unwanted = options.coupling == Coupling::explicit_forces ? *implicit_fix : *explicit_fix;

@@ -19,10 +19,10 @@ namespace pfc::dem {
 enum class Coupling { explicit_forces, implicit_drag };
 
 struct ScriptCommand {
-  std::string file;                 // script or included file, as given
-  int line = 0;                     // first line of the command (continuations joined)
-  std::vector<std::string> words;   // comment stripped, split at blanks
-  std::string text() const;         // the words joined by single blanks
+  std::string file;                // script or included file, as given
+  int line = 0;                    // first line of the command (continuations joined)
+  std::vector<std::string> words;  // comment stripped, split at blanks
+  std::string text() const;        // the words joined by single blanks
 };
 
 // Reads the script (and literal includes, relative to the current folder, as

@@ -12,8 +12,8 @@
 // It logs the particle count of every window (and the first particle's state), and
 // can be told to send a bad value (--bad-value-at-window: NaN, or a huge force)
 // to test the DEM side's checks.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -57,8 +57,8 @@ int main(int argc, char** argv) {
   try {
     std::vector<std::string> offers{ParticleForces::name};
     if (implicit) offers.push_back(ParticleDragImplicit::name);
-    participant = std::make_unique<pfc::client::Participant>("fluid", offers,
-                                                             std::vector<std::string>{ParticleState::name});
+    participant =
+        std::make_unique<pfc::client::Participant>("fluid", offers, std::vector<std::string>{ParticleState::name});
     pfc::client::Participant& p = *participant;
     const std::string& me = p.name();
     std::printf("pfc-stokes-fluid '%s': rho = %g kg/m^3, mu = %g Pa s, g = (%g, %g, %g) m/s^2, %s coupling\n",

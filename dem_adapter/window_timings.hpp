@@ -19,14 +19,14 @@ namespace pfc::dem {
 
 struct WindowTimings {
   std::uint64_t window = 0;
-  double time = 0;                   // window start [s]
-  std::size_t particles = 0;         // rows of the particle_state sent
+  double time = 0;            // window start [s]
+  std::size_t particles = 0;  // rows of the particle_state sent
   long long dem_steps = 0;
   std::chrono::steady_clock::time_point started, finished;  // next_window() returned / finish_window() returned
-  double seconds_liggghts = 0;       // in LIGGGHTS `run` commands
-  double seconds_adapter = 0;        // ours: applying forces, gathering, packing and checking particle data
-  double seconds_client_wait = 0;    // in the next_window() that started this window (the others at work + exchange)
-  double seconds_client_send = 0;    // write(), heartbeat(), finish_window()
+  double seconds_liggghts = 0;                              // in LIGGGHTS `run` commands
+  double seconds_adapter = 0;      // ours: applying forces, gathering, packing and checking particle data
+  double seconds_client_wait = 0;  // in the next_window() that started this window (the others at work + exchange)
+  double seconds_client_send = 0;  // write(), heartbeat(), finish_window()
 };
 
 class WindowTimingsFile {

@@ -13,9 +13,9 @@
 //     args: [--trace, recorded/trace.h5]
 //     ...
 // Arguments: pfc-replay --help; replay/README.md.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -55,10 +55,10 @@ void check_recording_fits(const pfc::replay::RecordedRun& run, const pfc::CaseCo
           "remove '{}' from the offers",
           me.name, field, config.path, run.trace_file(), run.participant(), fmt::join(sent, ", "), field));
   if (std::abs(config.window - run.window()) > 1e-12 * run.window())
-    throw UserError(fmt::format("the case file {} has time.window {:.9g} s, the trace {} was recorded with {:.9g} s: "
-                                "set time.window: {:.9g} in {}",
-                                config.path, config.window, run.trace_file(), run.window(), run.window(),
-                                config.path));
+    throw UserError(
+        fmt::format("the case file {} has time.window {:.9g} s, the trace {} was recorded with {:.9g} s: "
+                    "set time.window: {:.9g} in {}",
+                    config.path, config.window, run.trace_file(), run.window(), run.window(), config.path));
   if (static_cast<std::uint64_t>(config.num_windows) > run.windows())
     throw UserError(fmt::format(
         "the case file {} runs {} windows, but the trace {} holds {} complete windows of participant '{}': set "
@@ -94,8 +94,9 @@ int main(int argc, char** argv) {
   try {
     options = pfc::client::ConnectOptions::from_environment();
     if (options->case_file.empty())
-      throw UserError("PFC_CASE is not set: pfc-replay takes its role, offers and needs from the case file; start it "
-                      "with `pfc run CASE`");
+      throw UserError(
+          "PFC_CASE is not set: pfc-replay takes its role, offers and needs from the case file; start it "
+          "with `pfc run CASE`");
     if (played.empty()) played = options->participant;
     const std::string bin = fs::read_symlink("/proc/self/exe").parent_path().string();
     const pfc::CaseConfig config = pfc::load_case(options->case_file, {{"pfc_bin", bin}});
@@ -114,7 +115,7 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(run.windows()));
     std::fflush(stdout);
     const std::set<std::string> offered(me.offers.begin(), me.offers.end());
-    std::map<std::string, std::uint64_t> compared;  // field -> window of the last array compared
+    std::map<std::string, std::uint64_t> compared;      // field -> window of the last array compared
     std::vector<pfc::replay::RecordedMessage> pending;  // received in this window, to compare
     std::uint64_t windows = 0, sent = 0;
     pfc::client::Window w;

@@ -17,9 +17,10 @@ RecordedRun::RecordedRun(const std::string& trace_file, const std::string& parti
   const auto& meta = reader_.metadata();
   const auto it = std::find(meta.participants.begin(), meta.participants.end(), participant);
   if (it == meta.participants.end())
-    throw UserError(fmt::format("the trace {} (case '{}') has no participant '{}'; it has [{}]: give one of them "
-                                "with --participant",
-                                trace_file, meta.case_name, participant, fmt::join(meta.participants, ", ")));
+    throw UserError(
+        fmt::format("the trace {} (case '{}') has no participant '{}'; it has [{}]: give one of them "
+                    "with --participant",
+                    trace_file, meta.case_name, participant, fmt::join(meta.participants, ", ")));
   const auto me = static_cast<std::uint16_t>(it - meta.participants.begin());
   std::set<std::uint64_t> acked;
   for (std::size_t i = 0; i < reader_.size(); ++i) {

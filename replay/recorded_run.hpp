@@ -14,9 +14,9 @@
 namespace pfc::replay {
 
 struct RecordedMessage {
-  std::string field;                  // field name
-  protocol::Header header;            // as the sender wrote it
-  std::vector<std::byte> payload;     // empty until RecordedRun::load()
+  std::string field;               // field name
+  protocol::Header header;         // as the sender wrote it
+  std::vector<std::byte> payload;  // empty until RecordedRun::load()
 };
 
 class RecordedRun {

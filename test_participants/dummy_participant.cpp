@@ -6,9 +6,9 @@
 // It is also the template for a new backend: connect with pfc::client::Participant,
 // loop over next_window(), read what you need, advance your solver by
 // window.substeps steps (calling heartbeat()), write what you offer.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <signal.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstring>
@@ -100,7 +100,8 @@ int main(int argc, char** argv) {
       }
       // "Compute": substeps with a heartbeat each, as a real solver would.
       for (int s = 0; s < w.substeps; ++s) {
-        if (compute_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(compute_ms / w.substeps));
+        if (compute_ms > 0)
+          std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(compute_ms / w.substeps));
         participant->heartbeat();
       }
       for (const auto& field : offers) {

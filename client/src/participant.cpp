@@ -45,8 +45,9 @@ ConnectOptions ConnectOptions::from_environment() {
   if (const auto t = env("PFC_TIMEOUT"); !t.empty())
     o.timeout = std::chrono::milliseconds(static_cast<long long>(std::stod(t) * 1000));
   if (o.participant.empty())
-    throw UserError("PFC_PARTICIPANT is not set: start participants with `pfc run CASE`, or set PFC_PARTICIPANT, "
-                    "PFC_TRANSPORT, PFC_ENDPOINT and PFC_CASE by hand");
+    throw UserError(
+        "PFC_PARTICIPANT is not set: start participants with `pfc run CASE`, or set PFC_PARTICIPANT, "
+        "PFC_TRANSPORT, PFC_ENDPOINT and PFC_CASE by hand");
   return o;
 }
 
@@ -78,10 +79,12 @@ Participant::Participant(std::string role, std::vector<std::string> offers, std:
   failure_reported_ = true;
   Header h;
   while (!receive(std::chrono::milliseconds(1000), h, /*connecting=*/true)) {
-    if (::getppid() == 1) throw RunStopped(fmt::format("participant '{}': the coupler went away during connect", name()));
+    if (::getppid() == 1)
+      throw RunStopped(fmt::format("participant '{}': the coupler went away during connect", name()));
   }
   if (h.kind == MessageKind::error)
-    throw RunStopped(fmt::format("participant '{}': the coupler ended the run at connect: {}", name(), text_of(control_)));
+    throw RunStopped(
+        fmt::format("participant '{}': the coupler ended the run at connect: {}", name(), text_of(control_)));
   if (h.kind != MessageKind::welcome)
     throw UserError(fmt::format("participant '{}': expected welcome from the coupler, got {}", name(),
                                 protocol::to_string(h.kind)));
@@ -128,13 +131,13 @@ std::byte* Participant::place(const Header& header) {
     control_.resize(header.payload_bytes);
     return control_.data();
   }
-  const bool needed = std::any_of(welcome_.inputs.begin(), welcome_.inputs.end(), [&](const auto& in) {
-    return in.field == header.field && in.from == header.sender;
-  });
+  const bool needed = std::any_of(welcome_.inputs.begin(), welcome_.inputs.end(),
+                                  [&](const auto& in) { return in.field == header.field && in.from == header.sender; });
   if (!needed)
-    throw UserError(fmt::format("participant '{}': received field id {} from participant {}, which the schedule does "
-                                "not send it; are all participants started from the same case file?",
-                                name(), header.field, header.sender));
+    throw UserError(
+        fmt::format("participant '{}': received field id {} from participant {}, which the schedule does "
+                    "not send it; are all participants started from the same case file?",
+                    name(), header.field, header.sender));
   Slot& slot = arrivals_[{header.field, header.sync_point}];
   if (slot.bytes.capacity() < header.payload_bytes && !spare_buffers_.empty()) {
     slot.bytes.swap(spare_buffers_.back());
@@ -193,12 +196,8 @@ void Participant::handle(const Header& h) {
       slot.complete = true;
       break;
     }
-    case MessageKind::advance:
-      advanced_ = static_cast<std::int64_t>(h.sync_point);
-      break;
-    case MessageKind::bye:
-      got_bye_ = true;
-      break;
+    case MessageKind::advance: advanced_ = static_cast<std::int64_t>(h.sync_point); break;
+    case MessageKind::bye: got_bye_ = true; break;
     case MessageKind::error:
       finished_ = true;
       failure_reported_ = true;  // the coupler knows, and tells everyone
@@ -229,15 +228,15 @@ void Participant::start(std::uint64_t window) {
     if (window < in.lag) continue;
     const std::uint64_t produced_in = window - in.lag;
     auto it = arrivals_.find({in.field, produced_in});
-    PFC_ASSERT(it != arrivals_.end() && it->second.complete, "participant '{}': field {} of window {} missing",
-               name(), in.field, produced_in);
+    PFC_ASSERT(it != arrivals_.end() && it->second.complete, "participant '{}': field {} of window {} missing", name(),
+               in.field, produced_in);
     Slot& now = inbox_[in.field];
     if (now.bytes.capacity() > 0) spare_buffers_.push_back(std::move(now.bytes));
     now = std::move(it->second);
     arrivals_.erase(it);
     // Anything older of this field is stale (a producer may have written twice).
-    for (auto old = arrivals_.lower_bound({in.field, 0}); old != arrivals_.end() && old->first.first == in.field &&
-                                                          old->first.second < produced_in;) {
+    for (auto old = arrivals_.lower_bound({in.field, 0});
+         old != arrivals_.end() && old->first.first == in.field && old->first.second < produced_in;) {
       if (old->second.complete) {
         spare_buffers_.push_back(std::move(old->second.bytes));
         old = arrivals_.erase(old);
@@ -299,12 +298,16 @@ void Participant::write(const std::string& field, const double* data, std::uint6
 void Participant::write(const std::string& field, protocol::ElementType type, const std::vector<std::uint64_t>& shape,
                         const void* data) {
   if (!in_window_)
-    throw UserError(fmt::format("participant '{}': write('{}') outside a window; call next_window() first", name(), field));
+    throw UserError(
+        fmt::format("participant '{}': write('{}') outside a window; call next_window() first", name(), field));
   const std::uint32_t id = field_id(field);
-  auto out = std::find_if(welcome_.outputs.begin(), welcome_.outputs.end(), [&](const auto& o) { return o.field == id; });
+  auto out =
+      std::find_if(welcome_.outputs.begin(), welcome_.outputs.end(), [&](const auto& o) { return o.field == id; });
   if (out == welcome_.outputs.end())
-    throw UserError(fmt::format("participant '{}': write('{}'), but the case file does not say it offers '{}'; add it "
-                                "to its offers or write another field", name(), field, field));
+    throw UserError(
+        fmt::format("participant '{}': write('{}'), but the case file does not say it offers '{}'; add it "
+                    "to its offers or write another field",
+                    name(), field, field));
   Header h;
   h.kind = MessageKind::data;
   h.sender = welcome_.participant_index;
@@ -330,8 +333,8 @@ void Participant::finish_window() {
   for (const auto& out : welcome_.outputs)
     if (written_[out.field] < 0) {
       const std::string message = fmt::format(
-          "participant '{}' finished window {} without writing field '{}', which it offers in the case file",
-          name(), current_.index, welcome_.fields.at(out.field).name);
+          "participant '{}' finished window {} without writing field '{}', which it offers in the case file", name(),
+          current_.index, welcome_.fields.at(out.field).name);
       fail(message);
       throw UserError(message);
     }

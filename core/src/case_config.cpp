@@ -55,8 +55,7 @@ class Problems {
  public:
   explicit Problems(std::string file) : file_(std::move(file)) {}
 
-  void add(const YAML::Mark& mark, const std::string& key_path, const std::string& what,
-           const std::string& fix) {
+  void add(const YAML::Mark& mark, const std::string& key_path, const std::string& what, const std::string& fix) {
     // yaml-cpp marks are 0-based; editors and compilers count from 1.
     const int line = mark.is_null() ? 0 : mark.line;
     const int column = mark.is_null() ? 0 : mark.column;
@@ -213,9 +212,7 @@ class MapView {
     return value;
   }
 
-  std::string child_path(const std::string& key) const {
-    return item_.path.empty() ? key : item_.path + "." + key;
-  }
+  std::string child_path(const std::string& key) const { return item_.path.empty() ? key : item_.path + "." + key; }
 
  private:
   struct Entry {
@@ -237,8 +234,7 @@ std::optional<std::string> read_string(const Item& item, const std::string& expe
   return std::nullopt;
 }
 
-std::optional<std::string> read_nonempty_string(const Item& item, const std::string& expected,
-                                                Problems& problems) {
+std::optional<std::string> read_nonempty_string(const Item& item, const std::string& expected, Problems& problems) {
   auto value = read_string(item, expected, problems);
   if (value && value->empty()) {
     problems.add(item.mark, item.path, "is empty", "expected " + expected);
@@ -269,8 +265,7 @@ std::optional<long long> parse_integer(std::string text) {
 std::optional<double> read_positive_number(const Item& item, const std::string& expected, Problems& problems) {
   const auto value = item.node.IsScalar() ? parse_double(item.node.Scalar()) : std::nullopt;
   if (!value) {
-    problems.add(item.mark, item.path, fmt::format("{} is not a number", describe(item.node)),
-                 "expected " + expected);
+    problems.add(item.mark, item.path, fmt::format("{} is not a number", describe(item.node)), "expected " + expected);
     return std::nullopt;
   }
   if (*value <= 0) {
@@ -299,16 +294,14 @@ std::optional<long long> read_integer(const Item& item, long long min, long long
 std::optional<bool> read_bool(const Item& item, Problems& problems) {
   bool value = false;
   if (item.node.IsScalar() && YAML::convert<bool>::decode(item.node, value)) return value;
-  problems.add(item.mark, item.path, fmt::format("{} is not a boolean", describe(item.node)),
-               "expected true or false");
+  problems.add(item.mark, item.path, fmt::format("{} is not a boolean", describe(item.node)), "expected true or false");
   return std::nullopt;
 }
 
 // The elements of a list, each as an Item with its own path (`args[2]`).
 std::optional<std::vector<Item>> read_list(const Item& item, const std::string& expected, Problems& problems) {
   if (!item.node.IsSequence()) {
-    problems.add(item.mark, item.path, fmt::format("{} is not a list", describe(item.node)),
-                 "expected " + expected);
+    problems.add(item.mark, item.path, fmt::format("{} is not a list", describe(item.node)), "expected " + expected);
     return std::nullopt;
   }
   std::vector<Item> elements;
@@ -321,8 +314,7 @@ std::optional<std::vector<Item>> read_list(const Item& item, const std::string& 
 }
 
 // A list of text values; elements that are not text are reported and left out.
-std::optional<std::vector<std::pair<std::string, Item>>> read_string_list(const Item& item,
-                                                                          const std::string& expected,
+std::optional<std::vector<std::pair<std::string, Item>>> read_string_list(const Item& item, const std::string& expected,
                                                                           Problems& problems) {
   const auto elements = read_list(item, expected, problems);
   if (!elements) return std::nullopt;
@@ -358,8 +350,7 @@ bool is_variable_name(const std::string& name) {
 
 // Replaces each ${name} by its value from `vars`, else from the environment.
 // Reports unknown names; a '$' not followed by '{' is kept as it is.
-std::optional<std::string> substitute(const Item& item, const std::string& text, const Vars& vars,
-                                      Problems& problems) {
+std::optional<std::string> substitute(const Item& item, const std::string& text, const Vars& vars, Problems& problems) {
   std::string result;
   bool ok = true;
   std::size_t pos = 0;
@@ -394,7 +385,8 @@ std::optional<std::string> substitute(const Item& item, const std::string& text,
       for (const auto& v : vars) known.push_back(v.first);
       problems.add(item.mark, item.path, fmt::format("unknown variable '${{{}}}'", name),
                    fmt::format("{}set the environment variable {} or correct the name (variables given by pfc: {})",
-                               did_you_mean(name, known), name, known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
+                               did_you_mean(name, known), name,
+                               known.empty() ? "none" : fmt::format("{}", fmt::join(known, ", "))));
       ok = false;
     }
   }
@@ -429,9 +421,8 @@ std::optional<fs::path> find_in_path(const std::string& name) {
 
 // The absolute path of a participant's program. A name with a '/' is a path
 // (relative to the case folder); a bare name is looked up in PATH, as a shell would.
-std::optional<std::string> resolve_executable(const Item& item, const std::string& written,
-                                              const std::string& expanded, const fs::path& case_dir,
-                                              Problems& problems) {
+std::optional<std::string> resolve_executable(const Item& item, const std::string& written, const std::string& expanded,
+                                              const fs::path& case_dir, Problems& problems) {
   if (expanded.find('/') == std::string::npos) {
     if (auto found = find_in_path(expanded)) return found->string();
     problems.add(item.mark, item.path, fmt::format("{} is not found in PATH", shown(written, expanded)),
@@ -499,19 +490,19 @@ void check_end(const Item& item, double end, double window, CaseConfig& config, 
     return;
   }
   if (ratio < 1) {
-    problems.add(item.mark, item.path,
-                 fmt::format("end = {} s is shorter than one window of {} s (end/window = {:.12g})", end, window,
-                             ratio),
-                 fmt::format("a run is a whole number of windows: use end = N * window, e.g. {:.12g} (N=1)", window));
+    problems.add(
+        item.mark, item.path,
+        fmt::format("end = {} s is shorter than one window of {} s (end/window = {:.12g})", end, window, ratio),
+        fmt::format("a run is a whole number of windows: use end = N * window, e.g. {:.12g} (N=1)", window));
     return;
   }
   const double lower = std::floor(ratio), upper = std::ceil(ratio);
-  problems.add(item.mark, item.path,
-               fmt::format("end = {} s is not a whole number of windows of {} s (end/window = {:.12g})", end, window,
-                           ratio),
-               fmt::format("a run is a whole number of windows: use end = N * window, e.g. {:.12g} (N={}) or "
-                           "{:.12g} (N={})",
-                           lower * window, lower, upper * window, upper));
+  problems.add(
+      item.mark, item.path,
+      fmt::format("end = {} s is not a whole number of windows of {} s (end/window = {:.12g})", end, window, ratio),
+      fmt::format("a run is a whole number of windows: use end = N * window, e.g. {:.12g} (N={}) or "
+                  "{:.12g} (N={})",
+                  lower * window, lower, upper * window, upper));
 }
 
 // ---------------------------------------------------------------------------
@@ -532,8 +523,9 @@ struct ParticipantSource {
 };
 
 void read_time(const MapView& root, CaseConfig& config, std::optional<Item>& end_item, Context& ctx) {
-  const auto time = root.require("time", "add a time section: time: {window: <coupling window [s]>, end: <end "
-                                         "time [s]>}");
+  const auto time = root.require("time",
+                                 "add a time section: time: {window: <coupling window [s]>, end: <end "
+                                 "time [s]>}");
   if (!time) return;
   const MapView map(*time, {"window", "end"}, "a mapping with keys window and end", ctx.problems);
   if (const auto window = map.require("window", "add the coupling window length in seconds, e.g. window: 1.0e-3"))
@@ -627,8 +619,7 @@ void read_transport(const MapView& root, TransportConfig& transport, Context& ct
 
 // Reads scheme.type; returns the scheme.order list, checked later against the participants.
 std::optional<std::vector<std::pair<std::string, Item>>> read_scheme(const MapView& root, SchemeConfig& scheme,
-                                                                     std::optional<Item>& order_item,
-                                                                     Context& ctx) {
+                                                                     std::optional<Item>& order_item, Context& ctx) {
   const auto item = root.get("scheme");
   if (!item) return std::nullopt;
   const MapView map(*item, {"type", "order"}, "a mapping with keys type and order", ctx.problems);
@@ -668,11 +659,11 @@ void read_trace(const MapView& root, TraceConfig& trace, Context& ctx) {
 
 void read_participant(const Item& item, ParticipantConfig& p, ParticipantSource& source, const CaseConfig& config,
                       Context& ctx) {
-  const MapView map(item, {"name", "role", "executable", "args", "working_directory", "dt", "offers", "needs",
-                           "setup", "env"},
-                    "a participant: a mapping with keys name, role, executable, dt, and optionally args, "
-                    "working_directory, offers, needs, setup, env",
-                    ctx.problems);
+  const MapView map(
+      item, {"name", "role", "executable", "args", "working_directory", "dt", "offers", "needs", "setup", "env"},
+      "a participant: a mapping with keys name, role, executable, dt, and optionally args, "
+      "working_directory, offers, needs, setup, env",
+      ctx.problems);
   source.item = item;
   if (!map.valid()) return;
 
@@ -684,7 +675,8 @@ void read_participant(const Item& item, ParticipantConfig& p, ParticipantSource&
         ctx.problems.add(source.name->mark, source.name->path, fmt::format("'{}' is not a valid name", *v),
                          "use letters, digits, '_' and '-' only");
     }
-  if (const auto role = map.require("role", fmt::format("add the participant's role: role: {}", fmt::join(kRoles, " | "))))
+  if (const auto role =
+          map.require("role", fmt::format("add the participant's role: role: {}", fmt::join(kRoles, " | "))))
     if (auto v = read_string(*role, fmt::format("a role: {}", fmt::join(kRoles, ", ")), ctx.problems)) {
       check_choice(*role, *v, kRoles, "role", ctx.problems);
       p.role = *v;
@@ -692,8 +684,7 @@ void read_participant(const Item& item, ParticipantConfig& p, ParticipantSource&
   if (const auto exe = map.require("executable", "add the program to run, e.g. executable: ${pfc_bin}/pfc-dummy"))
     if (auto written = read_nonempty_string(*exe, "the program to run, e.g. ${pfc_bin}/pfc-dummy", ctx.problems))
       if (auto expanded = substitute(*exe, *written, ctx.vars, ctx.problems))
-        if (auto path = resolve_executable(*exe, *written, *expanded, ctx.case_dir, ctx.problems))
-          p.executable = *path;
+        if (auto path = resolve_executable(*exe, *written, *expanded, ctx.case_dir, ctx.problems)) p.executable = *path;
   if (const auto args = map.get("args"))
     if (auto list = read_string_list(*args, "a list of arguments, e.g. [--elements, \"100000\"]", ctx.problems))
       for (const auto& [arg, arg_item] : *list)
@@ -820,10 +811,10 @@ void derive_fields(CaseConfig& config, const std::vector<ParticipantSource>& sou
         continue;
       }
       if (it->second.producer == i) {
-        problems.add(item.mark, item.path,
-                     fmt::format("participant {} needs field '{}' that it offers itself", participant_label(config, i),
-                                 field),
-                     "fields go from one participant to others: remove it from needs");
+        problems.add(
+            item.mark, item.path,
+            fmt::format("participant {} needs field '{}' that it offers itself", participant_label(config, i), field),
+            "fields go from one participant to others: remove it from needs");
         continue;
       }
       config.fields[it->second.field].consumers.push_back(config.participants[i].name);
@@ -874,9 +865,10 @@ std::string hash_bytes(const std::string& bytes) {
 std::string read_bytes(const std::string& path, const char* what) {
   std::error_code ec;
   if (!fs::exists(path, ec))
-    throw UserError(fmt::format("{}: the {} does not exist; check the path (relative paths start at the current "
-                                "folder {})",
-                                path, what, fs::current_path(ec).string()));
+    throw UserError(
+        fmt::format("{}: the {} does not exist; check the path (relative paths start at the current "
+                    "folder {})",
+                    path, what, fs::current_path(ec).string()));
   if (fs::is_directory(path, ec))
     throw UserError(fmt::format("{}: is a folder, not a {}; give the file itself, e.g. {}", path, what,
                                 (fs::path(path) / "case.yaml").lexically_normal().string()));
@@ -914,18 +906,21 @@ YAML::Node parse(const std::string& bytes, const std::string& path) {
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line;
     const int column = e.mark.is_null() ? 0 : e.mark.column;
-    throw UserError(fmt::format("{}:{}:{}: YAML syntax: {}; fix the syntax here (indentation, ':' after keys, "
-                                "matching quotes and brackets)",
-                                path, line + 1, column + 1, e.msg));
+    throw UserError(
+        fmt::format("{}:{}:{}: YAML syntax: {}; fix the syntax here (indentation, ':' after keys, "
+                    "matching quotes and brackets)",
+                    path, line + 1, column + 1, e.msg));
   }
   if (const std::size_t more = document_separators_after_content(bytes); more > 0)
-    throw UserError(fmt::format("{}:1:1: (top level): the file holds {} YAML documents; a case file is one "
-                                "document: remove the '---' separators",
-                                path, more + 1));
+    throw UserError(
+        fmt::format("{}:1:1: (top level): the file holds {} YAML documents; a case file is one "
+                    "document: remove the '---' separators",
+                    path, more + 1));
   if (!document || document.IsNull())
-    throw UserError(fmt::format("{}:1:1: (top level): the file is empty; write a case: pfc_case: 1, time, "
-                                "participants (see docs/case-file.md)",
-                                path));
+    throw UserError(
+        fmt::format("{}:1:1: (top level): the file is empty; write a case: pfc_case: 1, time, "
+                    "participants (see docs/case-file.md)",
+                    path));
   return document;
 }
 
@@ -951,7 +946,8 @@ CaseConfig load_case(const std::string& path, const Vars& vars) {
   if (!map.valid()) problems.throw_if_any();
 
   if (const auto version = map.require("pfc_case", "add the format version as the first line: pfc_case: 1"))
-    if (auto v = read_integer(*version, LLONG_MIN, LLONG_MAX, "the format version 1", problems); v && *v != kFormatVersion)
+    if (auto v = read_integer(*version, LLONG_MIN, LLONG_MAX, "the format version 1", problems);
+        v && *v != kFormatVersion)
       problems.add(version->mark, version->path, fmt::format("format version {} is not supported", *v),
                    fmt::format("this pfc reads version {}: write pfc_case: {} (see docs/case-file.md)", kFormatVersion,
                                kFormatVersion));
@@ -970,8 +966,9 @@ CaseConfig load_case(const std::string& path, const Vars& vars) {
   read_trace(map, config.trace, ctx);
 
   std::vector<ParticipantSource> sources;
-  if (const auto participants = map.require("participants", "add the list of participants: participants: [{name: "
-                                                            "..., role: ..., executable: ..., dt: ...}, ...]"))
+  if (const auto participants = map.require("participants",
+                                            "add the list of participants: participants: [{name: "
+                                            "..., role: ..., executable: ..., dt: ...}, ...]"))
     if (auto list = read_list(*participants, "a list of participants", problems)) {
       if (list->empty())
         problems.add(participants->mark, participants->path, "the list is empty", "add at least one participant");

@@ -59,7 +59,8 @@ std::optional<std::string> ChildProcesses::ended(int i) {
     c.status = status;
   }
   if (WIFSIGNALED(c.status))
-    return fmt::format("(pid {}) was killed by signal {} ({})", c.pid, WTERMSIG(c.status), sigabbrev_np(WTERMSIG(c.status)) ? sigabbrev_np(WTERMSIG(c.status)) : "?");
+    return fmt::format("(pid {}) was killed by signal {} ({})", c.pid, WTERMSIG(c.status),
+                       sigabbrev_np(WTERMSIG(c.status)) ? sigabbrev_np(WTERMSIG(c.status)) : "?");
   return fmt::format("(pid {}) exited with code {}", c.pid, WEXITSTATUS(c.status));
 }
 

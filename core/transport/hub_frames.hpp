@@ -30,7 +30,8 @@ inline std::vector<Frame> frames_of_message(const protocol::Header& header, cons
   protocol::encode_header(header, head);
   frames.push_back(Frame::copy_of(head, sizeof head));
   for (std::uint64_t offset = 0; offset < header.payload_bytes; offset += kChunkBytes)
-    frames.push_back(Frame::copy_of(bytes + offset, std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset)));
+    frames.push_back(
+        Frame::copy_of(bytes + offset, std::min<std::uint64_t>(kChunkBytes, header.payload_bytes - offset)));
   return frames;
 }
 

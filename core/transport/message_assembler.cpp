@@ -59,8 +59,8 @@ std::byte* MessageAssembler::place(std::size_t source, std::size_t bytes) {
 
 protocol::Header MessageAssembler::first_header(std::size_t source, const std::byte* data, std::size_t bytes) const {
   if (bytes < protocol::kHeaderSize)
-    throw protocol::DecodeError(fmt::format("header frame of {} bytes, expected at least {}", bytes,
-                                            protocol::kHeaderSize));
+    throw protocol::DecodeError(
+        fmt::format("header frame of {} bytes, expected at least {}", bytes, protocol::kHeaderSize));
   const protocol::Header h = protocol::decode_header(data, protocol::kHeaderSize);
   if (check_senders_ && h.sender != senders_[source])
     throw protocol::DecodeError(fmt::format("a {} message from participant {} claims to come from {}",
@@ -71,8 +71,8 @@ protocol::Header MessageAssembler::first_header(std::size_t source, const std::b
       throw protocol::DecodeError(fmt::format("a {} frame carries {} payload bytes, its header announced {}",
                                               protocol::to_string(h.kind), inline_bytes, h.payload_bytes));
     if (h.flags & protocol::kFlagChecksumTrailer)
-      throw protocol::DecodeError(fmt::format("a {} frame carries its payload but announces a checksum trailer",
-                                              protocol::to_string(h.kind)));
+      throw protocol::DecodeError(
+          fmt::format("a {} frame carries its payload but announces a checksum trailer", protocol::to_string(h.kind)));
   }
   return h;
 }
@@ -82,8 +82,10 @@ void MessageAssembler::start_payload(Partial& p, const protocol::Header& h, std:
   p.out = out;
   p.offset = 0;
   p.frames.clear();
-  if (h.payload_bytes >= kBackgroundHashBytes) p.background = worker_->start();
-  else p.hasher = std::make_unique<protocol::PayloadHasher>();
+  if (h.payload_bytes >= kBackgroundHashBytes)
+    p.background = worker_->start();
+  else
+    p.hasher = std::make_unique<protocol::PayloadHasher>();
   p.active = true;
 }
 
@@ -95,8 +97,10 @@ void MessageAssembler::check_chunk(Partial& p, std::size_t bytes) {
 }
 
 void MessageAssembler::take_chunk(Partial& p, const std::byte* data, std::size_t bytes) {
-  if (p.background) worker_->add(p.background, data, bytes);
-  else p.hasher->update(data, bytes);
+  if (p.background)
+    worker_->add(p.background, data, bytes);
+  else
+    p.hasher->update(data, bytes);
   p.offset += bytes;
 }
 

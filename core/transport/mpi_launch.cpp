@@ -20,12 +20,12 @@
 #include <sstream>
 #include <thread>
 
+#include "mpi_job_watch.hpp"
 #include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/transport/launch.hpp"
 #include "pfc/transport/mpi_settings.hpp"
 #include "pfc/transport/transport_registry.hpp"
-#include "mpi_job_watch.hpp"
 
 namespace fs = std::filesystem;
 
@@ -85,9 +85,9 @@ int launch_mpi(const LaunchRequest& request) {
     cmd.push_back(":");
     cmd.insert(cmd.end(), env.begin(), env.end());
     for (const auto& [k, v] : p.env) cmd.insert(cmd.end(), {"-x", k + "=" + v});
-    cmd.insert(cmd.end(), {"-np", "1", "-wdir", p.working_directory, "/bin/sh", "-c",
-                           "log=$1; shift; exec \"$@\" >\"$log\" 2>&1", "sh", request.log_file(p.name), "env",
-                           "PFC_PARTICIPANT=" + p.name, p.executable});
+    cmd.insert(cmd.end(),
+               {"-np", "1", "-wdir", p.working_directory, "/bin/sh", "-c", "log=$1; shift; exec \"$@\" >\"$log\" 2>&1",
+                "sh", request.log_file(p.name), "env", "PFC_PARTICIPANT=" + p.name, p.executable});
     cmd.insert(cmd.end(), p.args.begin(), p.args.end());
   }
   std::vector<char*> argv;
@@ -134,7 +134,8 @@ int launch_mpi(const LaunchRequest& request) {
     std::fprintf(stderr, "pfc: the MPI job of run '%s' failed (mpirun exit code %d)\n", config.name.c_str(), code);
     // With one process per application, world rank r is the coupler (0) or participant r-1.
     std::smatch m;
-    if (std::regex_search(text, m, std::regex(R"(process rank (\d+) with PID \d+ on node \S+ exited on signal (\d+))")) ||
+    if (std::regex_search(text, m,
+                          std::regex(R"(process rank (\d+) with PID \d+ on node \S+ exited on signal (\d+))")) ||
         std::regex_search(text, m, std::regex(R"(Process name: \[\[\d+,\d+\],(\d+)\]\s+Exit code:\s+(\d+))"))) {
       const int rank = std::stoi(m[1]);
       const bool signal = m.str(0).find("signal") != std::string::npos;

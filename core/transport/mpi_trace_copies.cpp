@@ -69,13 +69,15 @@ std::vector<Frame> split_trace_batch(const Frame& batch) {
   while (at < batch.size()) {
     std::uint32_t length = 0, zero = 0;
     if (batch.size() - at < kRecordHead)
-      throw protocol::DecodeError(fmt::format("a trace batch of {} bytes ends inside a record head at byte {}",
-                                              batch.size(), at));
+      throw protocol::DecodeError(
+          fmt::format("a trace batch of {} bytes ends inside a record head at byte {}", batch.size(), at));
     std::memcpy(&length, batch.data() + at, 4);
     std::memcpy(&zero, batch.data() + at + 4, 4);
     if (zero != 0 || length < protocol::kHeaderSize || padded(length) > batch.size() - at - kRecordHead)
-      throw protocol::DecodeError(fmt::format("a trace batch of {} bytes has a malformed record at byte {} "
-                                              "(frame length {})", batch.size(), at, length));
+      throw protocol::DecodeError(
+          fmt::format("a trace batch of {} bytes has a malformed record at byte {} "
+                      "(frame length {})",
+                      batch.size(), at, length));
     frames.emplace_back(batch.owner(), batch.data() + at + kRecordHead, length);
     at += kRecordHead + padded(length);
   }

@@ -18,6 +18,10 @@
 #include <tuple>
 #include <vector>
 
+#include "hub_frames.hpp"
+#include "mpi_job_watch.hpp"
+#include "mpi_pending_sends.hpp"
+#include "mpi_trace_copies.hpp"
 #include "pfc/core/assert.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/codec.hpp"
@@ -26,10 +30,6 @@
 #include "pfc/transport/mpi_settings.hpp"
 #include "pfc/transport/transport_registry.hpp"
 #include "pfc/transport/wait.hpp"
-#include "hub_frames.hpp"
-#include "mpi_job_watch.hpp"
-#include "mpi_pending_sends.hpp"
-#include "mpi_trace_copies.hpp"
 
 namespace pfc::transport {
 namespace {
@@ -73,8 +73,9 @@ int my_appnum() {
   int flag = 0;
   MPI_Comm_get_attr(MPI_COMM_WORLD, MPI_APPNUM, &appnum, &flag);
   if (!flag)
-    throw UserError("transport mpi: MPI_APPNUM is not set: start the run as one MPMD job with `pfc run CASE` "
-                    "(mpirun -np 1 coupler : -np 1 participant ...)");
+    throw UserError(
+        "transport mpi: MPI_APPNUM is not set: start the run as one MPMD job with `pfc run CASE` "
+        "(mpirun -np 1 coupler : -np 1 participant ...)");
   return *appnum;
 }
 
@@ -142,8 +143,10 @@ class MpiHub final : public HubTransport {
     const int n = static_cast<int>(options.participants.size());
     if (job_.my_app != 0) throw UserError("transport mpi: the coupler must be the first application of the MPMD job");
     if (static_cast<int>(job_.leaders.size()) != n + 1)
-      throw UserError(fmt::format("transport mpi: the MPMD job has {} applications besides the coupler, the case has {} "
-                                  "participants; start it with `pfc run CASE`", job_.leaders.size() - 1, n));
+      throw UserError(
+          fmt::format("transport mpi: the MPMD job has {} applications besides the coupler, the case has {} "
+                      "participants; start it with `pfc run CASE`",
+                      job_.leaders.size() - 1, n));
     for (int i = 0; i < n; ++i) {
       watchdog.waiting_for(options.participants.at(static_cast<std::size_t>(i)), i + 1);
       MPI_Comm inter;
@@ -171,8 +174,7 @@ class MpiHub final : public HubTransport {
     pending_.progress();
     for (const Frame& frame : frames_of_message(header, payload)) {
       MPI_Request request;
-      MPI_Isend(frame.data(), static_cast<int>(frame.size()), MPI_BYTE, 0, kFrameTag, peers_.at(participant),
-                &request);
+      MPI_Isend(frame.data(), static_cast<int>(frame.size()), MPI_BYTE, 0, kFrameTag, peers_.at(participant), &request);
       pending_.add(request, frame.owner(), frame.size());
     }
   }
@@ -256,7 +258,7 @@ class MpiHub final : public HubTransport {
 
   // Polling while large trace copies come: no sleeps, sched_yield between polls.
   static constexpr WaitPolicy kEagerWait{std::chrono::microseconds(0), std::chrono::microseconds(5000),
-                                        std::chrono::microseconds(5)};
+                                         std::chrono::microseconds(5)};
   static constexpr auto kEagerPeriod = std::chrono::milliseconds(20);
   static constexpr int kEagerFrameBytes = 4096;  // larger frames are chunks of a large copy
   Clock::time_point eager_until_{};
@@ -277,7 +279,8 @@ class MpiClient final : public ClientTransport {
     mark_mpi_started(name_);
     mpi_session();
     job_ = job_layout();
-    if (job_.my_app == 0) throw UserError("transport mpi: a participant cannot be the first application (the coupler's)");
+    if (job_.my_app == 0)
+      throw UserError("transport mpi: a participant cannot be the first application (the coupler's)");
     MPI_Intercomm_create(job_.local, 0, MPI_COMM_WORLD, job_.leaders[0], kConnectTagBase + job_.my_app, &coupler_);
     participants_ = job_.leaders.size() - 1;
     std::vector<std::uint16_t> senders;
@@ -302,9 +305,10 @@ class MpiClient final : public ClientTransport {
   void connect_peers(std::uint16_t self, const std::vector<PeerAddress>& peers) override {
     // Participant i is application i + 1: nothing to connect.
     if (self + 1 != job_.my_app || peers.size() != participants_)
-      throw UserError(fmt::format("participant '{}': the coupler says it is participant {} of {}, but it runs as "
-                                  "application {} of an MPMD job with {} participants; start it with `pfc run CASE`",
-                                  name_, self, peers.size(), job_.my_app, participants_));
+      throw UserError(
+          fmt::format("participant '{}': the coupler says it is participant {} of {}, but it runs as "
+                      "application {} of an MPMD job with {} participants; start it with `pfc run CASE`",
+                      name_, self, peers.size(), job_.my_app, participants_));
     peers_connected_ = true;
   }
 
@@ -340,7 +344,8 @@ class MpiClient final : public ClientTransport {
       }
       protocol::checksum_in_header(header, payload);
       // Frames and requests reuse this object's buffers: no allocation per
-      // small exchange, whose MPI part is a few microseconds (docs/benchmarks.md, section "Why the transports are built as they are").
+      // small exchange, whose MPI part is a few microseconds (docs/benchmarks.md, section "Why the transports are built
+      // as they are").
       inline_frames_.resize(std::max(inline_frames_.size(), consumers.size()));
       inline_requests_.clear();
       for (std::size_t i = 0; i < consumers.size(); ++i) {
@@ -362,7 +367,7 @@ class MpiClient final : public ClientTransport {
     };
     std::vector<Receiver> to;
     if (copy_to_coupler) {
-      copies_->ship();  // earlier copies first
+      copies_->ship();                                               // earlier copies first
       to.push_back({coupler_, 0, protocol::kCoupler, kChunkBytes});  // the block size of the coupler's pool
     }
     for (int c : consumers)
@@ -378,7 +383,7 @@ class MpiClient final : public ClientTransport {
     const auto* bytes = static_cast<const std::byte*>(payload);
     const std::uint64_t total = header.payload_bytes;
     std::vector<std::pair<std::uint64_t, std::size_t>> posted;  // (end offset, request) of each chunk, in order
-    std::size_t oldest = 0;                                      // first of them not known to be done
+    std::size_t oldest = 0;                                     // first of them not known to be done
     // While the receivers copy: a receiver hashes a payload this large on its
     // HashWorker, and sleeping here leaves this core to that thread. Not with a
     // trace copy: the coupler takes it in 1 MiB chunks, and noticing each one
@@ -541,7 +546,7 @@ class MpiClient final : public ClientTransport {
   std::unique_ptr<MpiTraceCopies> copies_;
   std::vector<std::vector<std::byte>> inline_frames_;  // send_data's frames with their payload, reused
   std::vector<MPI_Request> inline_requests_;
-  std::vector<int> wait_indices_;                      // wait_all's MPI_Testsome output, reused
+  std::vector<int> wait_indices_;  // wait_all's MPI_Testsome output, reused
   unsigned polls_ = 0;
   bool peers_connected_ = false;
 };

@@ -31,7 +31,8 @@ std::vector<std::string> transport_names() {
 const TransportFactory& find_transport(const std::string& name) {
   for (const auto& f : registry())
     if (f.name == name) return f;
-  throw UserError(fmt::format("unknown transport '{}'; known transports: {}", name, fmt::join(transport_names(), ", ")));
+  throw UserError(
+      fmt::format("unknown transport '{}'; known transports: {}", name, fmt::join(transport_names(), ", ")));
 }
 
 }  // namespace pfc::transport

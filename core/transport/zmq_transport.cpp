@@ -4,7 +4,8 @@
 // docs/architecture.md), who connect a DEALER to it. ipc:// on one host, tcp://
 // across hosts. Every frame is its own ZeroMQ message (ZeroMQ delivers a
 // multipart message only once all its parts arrived, so the receiver could not
-// check and place chunks while the rest is in flight; docs/benchmarks.md, section "Why the transports are built as they are").
+// check and place chunks while the rest is in flight; docs/benchmarks.md, section "Why the transports are built as they
+// are").
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -16,11 +17,11 @@
 #include <memory>
 #include <zmq.hpp>
 
+#include "hub_frames.hpp"
 #include "pfc/core/assert.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/codec.hpp"
 #include "pfc/transport/buffer_pool.hpp"
-#include "hub_frames.hpp"
 #include "pfc/transport/message_assembler.hpp"
 #include "pfc/transport/transport_registry.hpp"
 #include "pfc/transport/zmq_settings.hpp"
@@ -34,8 +35,9 @@ using Clock = std::chrono::steady_clock;
 // until ZeroMQ's I/O thread has written the bytes.
 zmq::message_t shared_message(const Frame& frame) {
   auto* keep = new std::shared_ptr<const void>(frame.owner());
-  return zmq::message_t(const_cast<std::byte*>(frame.data()), frame.size(),
-                        [](void*, void* hint) { delete static_cast<std::shared_ptr<const void>*>(hint); }, keep);
+  return zmq::message_t(
+      const_cast<std::byte*>(frame.data()), frame.size(),
+      [](void*, void* hint) { delete static_cast<std::shared_ptr<const void>*>(hint); }, keep);
 }
 
 Frame frame_of(zmq::message_t&& message) {
@@ -71,8 +73,10 @@ class ZmqHub final : public HubTransport {
     try {
       socket_.bind(address);
     } catch (const zmq::error_t& e) {
-      throw UserError(fmt::format("transport zmq: cannot bind {}: {}; for tcp choose another transport.tcp_port "
-                                  "in the case file (0 picks a free one)", address, e.what()));
+      throw UserError(
+          fmt::format("transport zmq: cannot bind {}: {}; for tcp choose another transport.tcp_port "
+                      "in the case file (0 picks a free one)",
+                      address, e.what()));
     }
     endpoint_ = socket_.get(zmq::sockopt::last_endpoint);
   }
@@ -121,8 +125,9 @@ class ZmqHub final : public HubTransport {
       }
       auto it = index_.find(id.to_string());
       if (it == index_.end()) {
-        spdlog::warn("transport zmq: a program calling itself '{}' connected, but the case has no such participant; ignored",
-                     id.to_string());
+        spdlog::warn(
+            "transport zmq: a program calling itself '{}' connected, but the case has no such participant; ignored",
+            id.to_string());
         continue;
       }
       try {
@@ -198,8 +203,10 @@ class ZmqClient final : public ClientTransport {
         inbox_(context_, zmq::socket_type::router),
         assembler_({protocol::kCoupler}) {
     if (options.endpoint.empty())
-      throw UserError(fmt::format("participant '{}': no coupler endpoint; start it with `pfc run CASE` or set "
-                                  "PFC_ENDPOINT to the coupler's address", options.participant));
+      throw UserError(
+          fmt::format("participant '{}': no coupler endpoint; start it with `pfc run CASE` or set "
+                      "PFC_ENDPOINT to the coupler's address",
+                      options.participant));
     configure(coupler_);
     coupler_.set(zmq::sockopt::routing_id, options.participant);
     coupler_.connect(options.endpoint);
@@ -209,8 +216,8 @@ class ZmqClient final : public ClientTransport {
     try {
       inbox_.bind(address);
     } catch (const zmq::error_t& e) {
-      throw UserError(fmt::format("participant '{}': cannot bind its data socket {}: {}", options.participant, address,
-                                  e.what()));
+      throw UserError(
+          fmt::format("participant '{}': cannot bind its data socket {}: {}", options.participant, address, e.what()));
     }
     data_endpoint_ = inbox_.get(zmq::sockopt::last_endpoint);
   }

@@ -3,9 +3,9 @@
 //   pfc check CASE    validate the case file only (--dry-run: print the schedule)
 //   pfc trace FILE    list what a trace holds
 //   pfc serve CASE    the coupler alone, as the first application of an MPI job (started by `pfc run`)
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -40,7 +40,8 @@ void print_schedule(const pfc::CaseConfig& config, std::uint64_t windows) {
               scheme->name().c_str(), config.transport.type.c_str());
   std::printf("%s", pfc::scheduler::describe(config, sps).c_str());
   if (static_cast<std::int64_t>(windows) < config.num_windows)
-    std::printf("... (%lld more windows, the same pattern)\n", static_cast<long long>(config.num_windows) - static_cast<long long>(windows));
+    std::printf("... (%lld more windows, the same pattern)\n",
+                static_cast<long long>(config.num_windows) - static_cast<long long>(windows));
 }
 
 }  // namespace

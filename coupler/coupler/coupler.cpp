@@ -5,8 +5,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cstring>
 #include <chrono>
+#include <cstring>
 #include <memory>
 #include <set>
 
@@ -55,9 +55,10 @@ std::vector<ParticipantPlan> plan_participants(const CaseConfig& config, const s
   std::vector<ParticipantPlan> plans(n);
   const auto windows = static_cast<std::uint64_t>(config.num_windows);
   auto not_periodic = [&](std::uint64_t k, const std::string& why) {
-    return UserError(fmt::format("coupling scheme '{}' of {}: window {} {}; pfc's participants exchange data directly "
-                                 "and need the same steps in every window",
-                                 scheme.name(), config.path, k, why));
+    return UserError(
+        fmt::format("coupling scheme '{}' of {}: window {} {}; pfc's participants exchange data directly "
+                    "and need the same steps in every window",
+                    scheme.name(), config.path, k, why));
   };
   // Lags from window 1 (window 0 has no earlier values), outputs from window 0.
   const scheduler::SyncPoint first = scheme.sync_point(0);
@@ -116,22 +117,31 @@ struct Coupler::State {
 
   std::vector<Clock::time_point> last_heard;
   std::vector<bool> said_hello, said_bye;
-  std::vector<std::string> data_endpoints;              // from each hello, for the welcomes
-  std::vector<std::int64_t> acked;                      // last acknowledged window, -1 none
+  std::vector<std::string> data_endpoints;  // from each hello, for the welcomes
+  std::vector<std::int64_t> acked;          // last acknowledged window, -1 none
   // Last window each participant is known to have finished: its own acks, or a
   // later ack of a consumer whose step needed that window's data (acks go in
   // batches, so a participant that dies may not have sent its last ones).
   std::vector<std::int64_t> finished;
   std::vector<ParticipantPlan> plans;
-  std::uint64_t current = protocol::kNoSyncPoint;       // the sync point under way
+  std::uint64_t current = protocol::kNoSyncPoint;  // the sync point under way
   double current_time = 0;
-  std::string waiting_for;                              // for error messages
+  std::string waiting_for;  // for error messages
   RunSummary summary;
   bool shutting_down = false;
 
   State(const CaseConfig& c, transport::HubTransport& h, trace::TraceRecorder* t, const LivenessCheck& a)
-      : config(c), hub(h), trace(t), alive(a), n(c.participants.size()), last_heard(n, Clock::now()),
-        said_hello(n, false), said_bye(n, false), data_endpoints(n), acked(n, -1), finished(n, -1) {
+      : config(c),
+        hub(h),
+        trace(t),
+        alive(a),
+        n(c.participants.size()),
+        last_heard(n, Clock::now()),
+        said_hello(n, false),
+        said_bye(n, false),
+        data_endpoints(n),
+        acked(n, -1),
+        finished(n, -1) {
     summary.bytes_per_field.assign(c.fields.size(), 0);
     summary.end_reports.assign(n, {});
   }
@@ -226,8 +236,8 @@ struct Coupler::State {
       try {
         got = hub.receive(kPollSlice, p, message);
       } catch (const transport::MalformedMessage& e) {
-        fail(fmt::format("participant '{}' sent a malformed message {}: {}", name(static_cast<std::size_t>(e.participant())),
-                         where(), e.what()));
+        fail(fmt::format("participant '{}' sent a malformed message {}: {}",
+                         name(static_cast<std::size_t>(e.participant())), where(), e.what()));
       }
       if (got) {
         PFC_ASSERT(p >= 0 && static_cast<std::size_t>(p) < n, "hub returned participant {} of {}", p, n);
@@ -238,9 +248,10 @@ struct Coupler::State {
       check_liveness();
       if (on_wait) on_wait(watch, wait_began);
       if (stop_signal && *stop_signal != 0)
-        fail(fmt::format("the coupler was stopped by signal {} {} while it was waiting for {} (a job launcher sends "
-                         "it when another process of the job ended; its messages name that process)",
-                         stop_signal->load(), where(), waiting_for));
+        fail(
+            fmt::format("the coupler was stopped by signal {} {} while it was waiting for {} (a job launcher sends "
+                        "it when another process of the job ended; its messages name that process)",
+                        stop_signal->load(), where(), waiting_for));
       const auto now = Clock::now();
       for (std::size_t q = 0; q < n; ++q) {
         const bool watched = watch >= 0 ? static_cast<int>(q) == watch : !said_hello[q];
@@ -310,8 +321,8 @@ struct Coupler::State {
                        field.name, where(), field.producer));
     const auto window = static_cast<std::uint64_t>(acked[p] + 1);
     if (h.sync_point < window || h.sync_point >= static_cast<std::uint64_t>(config.num_windows))
-      fail(fmt::format("participant '{}' sent field '{}' for sync point {} after it acknowledged window {} {}",
-                       name(p), field.name, h.sync_point, acked[p], where()));
+      fail(fmt::format("participant '{}' sent field '{}' for sync point {} after it acknowledged window {} {}", name(p),
+                       field.name, h.sync_point, acked[p], where()));
     if (!trace)
       fail(fmt::format("participant '{}' sent a copy of field '{}' to the coupler, but tracing is off {}", name(p),
                        field.name, where()));
@@ -360,9 +371,10 @@ struct Coupler::State {
     said_hello[p] = true;
     data_endpoints[p] = hello.data_endpoint;
     if (!problems.empty())
-      fail(fmt::format("participant '{}' (pid {} on {}) refused at connect: {}; fix the participant or "
-                       "participants[{}] in {}",
-                       expected.name, hello.pid, hello.host, fmt::join(problems, "; "), p, config.path));
+      fail(
+          fmt::format("participant '{}' (pid {} on {}) refused at connect: {}; fix the participant or "
+                      "participants[{}] in {}",
+                      expected.name, hello.pid, hello.host, fmt::join(problems, "; "), p, config.path));
   }
 };
 

@@ -10,11 +10,11 @@
 #include <fstream>
 #include <memory>
 
+#include "pfc/core/exit_codes.hpp"
+#include "pfc/core/user_error.hpp"
 #include "pfc/coupler/coupler.hpp"
 #include "pfc/coupler/end_reports.hpp"
 #include "pfc/coupler/progress_display.hpp"
-#include "pfc/core/exit_codes.hpp"
-#include "pfc/core/user_error.hpp"
 #include "pfc/trace/trace_writer.hpp"
 #include "pfc/transport/launch.hpp"
 #include "pfc/transport/transport_registry.hpp"
@@ -44,16 +44,17 @@ std::unique_ptr<trace::TraceWriter> open_trace(const CaseConfig& config) {
 }
 
 void print_summary(const CaseConfig& config, const RunSummary& s) {
-  std::printf("pfc: run '%s' finished: %llu windows (t = %.6g s) in %.2f s wall, %.1f windows/s\n",
-              config.name.c_str(), static_cast<unsigned long long>(s.windows), config.end_time, s.wall_seconds,
+  std::printf("pfc: run '%s' finished: %llu windows (t = %.6g s) in %.2f s wall, %.1f windows/s\n", config.name.c_str(),
+              static_cast<unsigned long long>(s.windows), config.end_time, s.wall_seconds,
               s.wall_seconds > 0 ? double(s.windows) / s.wall_seconds : 0.0);
-  std::printf("     %llu messages, %.1f MB of field data exchanged between participants (%.1f MB/s)\n", static_cast<unsigned long long>(s.messages),
-              double(s.bytes_exchanged) / 1e6, s.wall_seconds > 0 ? double(s.bytes_exchanged) / 1e6 / s.wall_seconds : 0.0);
+  std::printf("     %llu messages, %.1f MB of field data exchanged between participants (%.1f MB/s)\n",
+              static_cast<unsigned long long>(s.messages), double(s.bytes_exchanged) / 1e6,
+              s.wall_seconds > 0 ? double(s.bytes_exchanged) / 1e6 / s.wall_seconds : 0.0);
   for (const auto& f : config.fields)
     std::printf("     field %-20s %s -> %zu consumer(s): %.1f MB sent\n", f.name.c_str(), f.producer.c_str(),
                 f.consumers.size(), double(s.bytes_per_field[f.id]) / 1e6);
-  if (config.trace.enabled) std::printf("     trace: %s (list it with: pfc trace %s)\n", config.trace.file.c_str(),
-                                        config.trace.file.c_str());
+  if (config.trace.enabled)
+    std::printf("     trace: %s (list it with: pfc trace %s)\n", config.trace.file.c_str(), config.trace.file.c_str());
   std::printf("     logs:  %s/logs/\n", run_directory(config).c_str());
 }
 
@@ -76,8 +77,9 @@ void run_setup(const CaseConfig& config) {
       std::fflush(stdout);
       const int status = std::system(line.c_str());
       if (status != 0)
-        throw UserError(fmt::format("participant '{}': setup command '{}' failed (status {}) in {}; its output is in {}",
-                                    p.name, cmd, status, p.working_directory, log));
+        throw UserError(
+            fmt::format("participant '{}': setup command '{}' failed (status {}) in {}; its output is in {}", p.name,
+                        cmd, status, p.working_directory, log));
     }
   }
 }
@@ -116,23 +118,23 @@ int run_case(const CaseConfig& config, const RunOptions& options) {
   fs::create_directories(fs::path(run_directory(config)) / "logs");
   run_setup(config);
   int warnings = 0;
-  const transport::LaunchRequest request{
-      config,
-      run_directory(config),
-      options.pfc_executable,
-      options.progress,
-      {{"PFC_TRANSPORT", config.transport.type},
-       {"PFC_CASE", config.path},
-       {"PFC_TIMEOUT", fmt::format("{}", config.transport.timeout)}},
-      [&](const std::string& name) { return log_path(config, name); },
-      [&](transport::HubTransport& hub, const transport::ProcessWatch& watch) {
-        return run_coupler(config, options, hub, watch, nullptr, warnings);
-      }};
+  const transport::LaunchRequest request{config,
+                                         run_directory(config),
+                                         options.pfc_executable,
+                                         options.progress,
+                                         {{"PFC_TRANSPORT", config.transport.type},
+                                          {"PFC_CASE", config.path},
+                                          {"PFC_TIMEOUT", fmt::format("{}", config.transport.timeout)}},
+                                         [&](const std::string& name) { return log_path(config, name); },
+                                         [&](transport::HubTransport& hub, const transport::ProcessWatch& watch) {
+                                           return run_coupler(config, options, hub, watch, nullptr, warnings);
+                                         }};
   const auto& factory = transport::find_transport(config.transport.type);
   if (!factory.launch)
-    throw UserError(fmt::format("transport '{}' of {} does not start runs itself: start `pfc serve {}` and the "
-                                "participants as its documentation says",
-                                factory.name, config.path, config.path));
+    throw UserError(
+        fmt::format("transport '{}' of {} does not start runs itself: start `pfc serve {}` and the "
+                    "participants as its documentation says",
+                    factory.name, config.path, config.path));
   const int status = factory.launch(request);
   // A run that went to its end with warnings is not a plain success (with a
   // launch that runs the coupler elsewhere, `pfc serve` gave that code itself).

@@ -17,14 +17,16 @@ std::string describe(const CaseConfig& config, const std::vector<SyncPoint>& syn
       for (const auto& in : step.inputs) {
         const auto& field = config.fields.at(in.field);
         if (in.produced_in < 0)
-          out += fmt::format("       reads  {:<18} none yet (its producer {} runs later)\n", field.name, field.producer);
+          out +=
+              fmt::format("       reads  {:<18} none yet (its producer {} runs later)\n", field.name, field.producer);
         else
           out += fmt::format("       reads  {:<18} from {}, window {}\n", field.name, field.producer, in.produced_in);
       }
       for (const auto& d : step.outputs) {
         std::string to;
         for (int c : d.to) to += (to.empty() ? "" : ", ") + name(c);
-        out += fmt::format("       sends  {:<18} -> {}\n", config.fields.at(d.field).name, to.empty() ? "(nobody)" : to);
+        out +=
+            fmt::format("       sends  {:<18} -> {}\n", config.fields.at(d.field).name, to.empty() ? "(nobody)" : to);
       }
     }
   }

@@ -60,8 +60,8 @@ fs::path write_case(const std::string& name, const CaseOptions& o) {
   };
   std::ofstream out(dir / "case.yaml");
   out << "pfc_case: 1\nname: " << name << "\ntime:\n  window: 1.0e-3\n  end: " << o.windows << "e-3\n"
-      << "transport:\n  type: " << o.transport << "\n  zmq_protocol: " << o.zmq_protocol
-      << "\n  timeout: " << o.timeout << "\n  connect_timeout: " << o.connect_timeout << "\n"
+      << "transport:\n  type: " << o.transport << "\n  zmq_protocol: " << o.zmq_protocol << "\n  timeout: " << o.timeout
+      << "\n  connect_timeout: " << o.connect_timeout << "\n"
       << "scheme:\n  type: serial_staggered\n  order: [dem, body, fluid]\n"
       << "trace:\n  enabled: true\n  file: trace.h5\n"
       << "participants:\n"
@@ -84,10 +84,9 @@ RunResult run_pfc(const fs::path& dir) {
   return r;
 }
 
-const std::map<std::string, std::vector<std::string>> kNeeds{
-    {"fluid", {"particle_state", "body_kinematics"}},
-    {"dem", {"particle_forces", "body_kinematics"}},
-    {"body", {"body_traction", "contact_forces"}}};
+const std::map<std::string, std::vector<std::string>> kNeeds{{"fluid", {"particle_state", "body_kinematics"}},
+                                                             {"dem", {"particle_forces", "body_kinematics"}},
+                                                             {"body", {"body_traction", "contact_forces"}}};
 
 // Every data message of the trace holds exactly the known array of its field and window.
 void expect_trace_holds_what_was_sent(const fs::path& trace_file, std::uint64_t windows, std::uint64_t elements) {

@@ -64,20 +64,18 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 // The case's own script, the reference for all variants below.
 std::string case_script() { return read_text(kCase / "in.liggghts"); }
-std::string implicit_script() {
-  return replaced(case_script(), "couple/cfd/force\n", "couple/cfd/force/implicit\n");
-}
+std::string implicit_script() { return replaced(case_script(), "couple/cfd/force\n", "couple/cfd/force/implicit\n"); }
 
 struct CaseSpec {
   CaseSpec(std::string name_, std::string script_, std::string coupling_ = "explicit")
       : name(std::move(name_)), script(std::move(script_)), coupling(std::move(coupling_)) {}
   std::string name;
-  std::string script;              // text of in.liggghts
+  std::string script;  // text of in.liggghts
   std::string coupling;
   double window = 1e-3, end = 0.15, dem_dt = 1e-5;
   double timeout = 20;
-  std::string fluid_args;          // extra arguments of pfc-stokes-fluid, YAML flow items
-  std::string dem_args;            // extra arguments of pfc-liggghts, YAML flow items
+  std::string fluid_args;  // extra arguments of pfc-stokes-fluid, YAML flow items
+  std::string dem_args;    // extra arguments of pfc-liggghts, YAML flow items
   bool fluid_first = false;
   std::string transport = "zmq";
 };
@@ -90,8 +88,8 @@ fs::path write_case(const CaseSpec& c) {
   char numbers[256];
   std::snprintf(numbers, sizeof numbers, "  window: %.17g\n  end: %.17g\n", c.window, c.end);
   std::ofstream out(dir / "case.yaml");
-  out << "pfc_case: 1\nname: dem-" << c.name << "\ntime:\n" << numbers
-      << "transport:\n  type: " << c.transport << "\n  timeout: " << c.timeout << "\n  connect_timeout: 60\n"
+  out << "pfc_case: 1\nname: dem-" << c.name << "\ntime:\n"
+      << numbers << "transport:\n  type: " << c.transport << "\n  timeout: " << c.timeout << "\n  connect_timeout: 60\n"
       << "scheme:\n  order: " << (c.fluid_first ? "[fluid, dem]" : "[dem, fluid]") << "\n"
       << "trace:\n  enabled: true\n"
       << "participants:\n"
@@ -182,9 +180,9 @@ double settled_velocity(const CaseSpec& spec, double& seconds) {
 RunResult run_adapter_alone(const std::string& name, const std::string& script, const std::string& args) {
   const fs::path dir = fresh_folder(name);
   std::ofstream(dir / "in.liggghts") << script;
-  return run_command("cd " + dir.string() + " && env -u PFC_PARTICIPANT " + kBin +
-                         "/pfc-liggghts --script in.liggghts " + args,
-                     dir / "out.txt");
+  return run_command(
+      "cd " + dir.string() + " && env -u PFC_PARTICIPANT " + kBin + "/pfc-liggghts --script in.liggghts " + args,
+      dir / "out.txt");
 }
 
 // Particle counts the fluid logged, one per window.
@@ -207,8 +205,10 @@ class DemAdapterTest : public ::testing::Test {
   void TearDown() override {
     for (const auto& dir : test_folders()) {
       std::error_code ec;
-      if (!HasFailure()) fs::remove_all(dir, ec);
-      else std::printf("[ kept     ] %s\n", dir.c_str());
+      if (!HasFailure())
+        fs::remove_all(dir, ec);
+      else
+        std::printf("[ kept     ] %s\n", dir.c_str());
     }
     test_folders().clear();
   }
@@ -233,8 +233,9 @@ TEST_F(DemAdapterScript, CaseScriptPassesTheChecks) {
 
 TEST_F(DemAdapterScript, MissingAtomModifyMapArrayIsNamedWithTheLineToAdd) {
   const std::string script =
-      replaced(case_script(), "atom_modify     map array            # required by pfc-liggghts: data are exchanged by "
-                              "particle tag\n",
+      replaced(case_script(),
+               "atom_modify     map array            # required by pfc-liggghts: data are exchanged by "
+               "particle tag\n",
                "");
   const auto r = run_adapter_alone("no-map", script, "");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -257,9 +258,8 @@ TEST_F(DemAdapterScript, AtomMapHashIsToBeChangedToArray) {
 }
 
 TEST_F(DemAdapterScript, MissingCoupleCfdFixIsNamedWithTheLineToAdd) {
-  const auto r =
-      run_adapter_alone("no-couple", replaced(case_script(), "fix             cfd all couple/cfd couple_every 100 mpi\n", ""),
-                        "");
+  const auto r = run_adapter_alone(
+      "no-couple", replaced(case_script(), "fix             cfd all couple/cfd couple_every 100 mpi\n", ""), "");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("in.liggghts: no `fix ... couple/cfd couple_every N mpi` is present: add the line `fix cfd "
                           "all couple/cfd couple_every 100 mpi` after line 13 (`create_box 1 domain`), before any run"),
@@ -268,8 +268,8 @@ TEST_F(DemAdapterScript, MissingCoupleCfdFixIsNamedWithTheLineToAdd) {
 }
 
 TEST_F(DemAdapterScript, CoupleCfdThroughFilesIsToBeChangedToMpi) {
-  const auto r = run_adapter_alone(
-      "couple-file", replaced(case_script(), "couple_every 100 mpi", "couple_every 100 file 1 ../"), "");
+  const auto r = run_adapter_alone("couple-file",
+                                   replaced(case_script(), "couple_every 100 mpi", "couple_every 100 file 1 ../"), "");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("in.liggghts:36: `fix cfd all couple/cfd couple_every 100 file 1 ../` must exchange through "
                           "the library: change it to `fix cfd all couple/cfd couple_every 100 mpi`"),
@@ -278,8 +278,9 @@ TEST_F(DemAdapterScript, CoupleCfdThroughFilesIsToBeChangedToMpi) {
 }
 
 TEST_F(DemAdapterScript, MissingExplicitForceFixIsNamedWithTheLineToAdd) {
-  const auto r = run_adapter_alone(
-      "no-force", replaced(case_script(), "fix             cfd_force all couple/cfd/force\n", ""), "--coupling explicit");
+  const auto r =
+      run_adapter_alone("no-force", replaced(case_script(), "fix             cfd_force all couple/cfd/force\n", ""),
+                        "--coupling explicit");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("in.liggghts: no `fix ... couple/cfd/force` is present (needed by --coupling explicit): add "
                           "the line `fix cfd_force all couple/cfd/force` after line 36 (`fix cfd all couple/cfd "
@@ -289,9 +290,9 @@ TEST_F(DemAdapterScript, MissingExplicitForceFixIsNamedWithTheLineToAdd) {
 }
 
 TEST_F(DemAdapterScript, MissingImplicitForceFixIsNamedWithTheLineToAdd) {
-  const auto r = run_adapter_alone(
-      "no-implicit", replaced(case_script(), "fix             cfd_force all couple/cfd/force\n", ""),
-      "--coupling implicit");
+  const auto r =
+      run_adapter_alone("no-implicit", replaced(case_script(), "fix             cfd_force all couple/cfd/force\n", ""),
+                        "--coupling implicit");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("in.liggghts: no `fix ... couple/cfd/force/implicit` is present (needed by --coupling "
                           "implicit): add the line `fix cfd_force all couple/cfd/force/implicit` after line 36"),
@@ -390,8 +391,9 @@ TEST_F(DemAdapterRun, SettlingSphereReachesStokesVelocityExplicit1msWindows) {
   double seconds = 0;
   const double vz = settled_velocity(spec, seconds);
   const double vt = stokes_terminal_velocity();
-  std::printf("[ measured ] explicit, 1 ms windows: vz(0.15 s) = %.9g m/s, v_t = %.9g m/s, error %.3g %%, %.2f s wall\n",
-              vz, -vt, 100 * std::abs(-vz - vt) / vt, seconds);
+  std::printf(
+      "[ measured ] explicit, 1 ms windows: vz(0.15 s) = %.9g m/s, v_t = %.9g m/s, error %.3g %%, %.2f s wall\n", vz,
+      -vt, 100 * std::abs(-vz - vt) / vt, seconds);
   EXPECT_NEAR(-vz, vt, 1e-3 * vt);
 }
 
@@ -411,13 +413,17 @@ TEST_F(DemAdapterRun, SettlingSphereReachesStokesVelocityImplicit4msWindows) {
   const double vt = stokes_terminal_velocity();
   const double expected[3] = {u_f[0], u_f[1], u_f[2] - vt};
   for (int c = 0; c < 3; ++c)
-    EXPECT_NEAR(last[4 + c], expected[c], 1e-3 * vt) << "velocity component " << "xyz"[c] << " (u_f + v_t)";
-  std::printf("[ measured ] implicit, 4 ms windows, u_f = (%g, %g, %g): v(0.152 s) = (%.9g, %.9g, %.9g) m/s, "
-              "expected (%.9g, %.9g, %.9g), largest error %.3g %% of v_t, %.2f s wall\n",
-              u_f[0], u_f[1], u_f[2], last[4], last[5], last[6], expected[0], expected[1], expected[2],
-              100 * std::max({std::abs(last[4] - expected[0]), std::abs(last[5] - expected[1]),
-                              std::abs(last[6] - expected[2])}) / vt,
-              seconds);
+    EXPECT_NEAR(last[4 + c], expected[c], 1e-3 * vt) << "velocity component "
+                                                     << "xyz"[c] << " (u_f + v_t)";
+  std::printf(
+      "[ measured ] implicit, 4 ms windows, u_f = (%g, %g, %g): v(0.152 s) = (%.9g, %.9g, %.9g) m/s, "
+      "expected (%.9g, %.9g, %.9g), largest error %.3g %% of v_t, %.2f s wall\n",
+      u_f[0], u_f[1], u_f[2], last[4], last[5], last[6], expected[0], expected[1], expected[2],
+      100 *
+          std::max(
+              {std::abs(last[4] - expected[0]), std::abs(last[5] - expected[1]), std::abs(last[6] - expected[2])}) /
+          vt,
+      seconds);
 }
 
 TEST_F(DemAdapterRun, FluidFirstInTheWindowGivesTheSameTerminalVelocity) {
@@ -497,8 +503,10 @@ TEST_F(DemAdapterRun, ParticlesInsertedFromZeroAndLeavingTheBoxAreFollowedByTag)
   EXPECT_EQ(n.back(), 0) << sequence;
   const auto peak = std::max_element(n.begin(), n.end()) - n.begin();
   for (std::size_t k = 1; k < n.size(); ++k) {
-    if (static_cast<long>(k) <= peak) EXPECT_GE(n[k], n[k - 1]) << "inserting, window " << k << ": " << sequence;
-    else EXPECT_LE(n[k], n[k - 1]) << "leaving, window " << k << ": " << sequence;
+    if (static_cast<long>(k) <= peak)
+      EXPECT_GE(n[k], n[k - 1]) << "inserting, window " << k << ": " << sequence;
+    else
+      EXPECT_LE(n[k], n[k - 1]) << "leaving, window " << k << ": " << sequence;
   }
 
   // The states in the trace: tags 1..5, each row a live particle, rows by tag.
@@ -545,7 +553,8 @@ TEST_F(DemAdapterRun, NaNForceFromTheFluidStopsTheRunNamingFieldSyncPointAndTag)
 TEST_F(DemAdapterRun, DivergedParticleIsCaughtBeforeItsStateIsSent) {
   // An infinite velocity; neighbour lists are rebuilt rarely so that LIGGGHTS
   // keeps the particle (instead of deleting it as lost) until the state is gathered.
-  std::string script = replaced(case_script(), "neigh_modify    delay 0", "neigh_modify    delay 0 every 1000 check no");
+  std::string script =
+      replaced(case_script(), "neigh_modify    delay 0", "neigh_modify    delay 0 every 1000 check no");
   script = replaced(script, "fix             integr all nve/sphere\n",
                     "fix             integr all nve/sphere\nvariable        huge equal -exp(1000)\n"
                     "velocity        all set 0.0 0.0 v_huge\n");
@@ -567,7 +576,8 @@ TEST_F(DemAdapterRun, DivergedParticleIsCaughtBeforeItsStateIsSent) {
 
 // A slow script: tiny neighbour bins in a large box, rebuilt every step (some ms a step).
 std::string slow_script() {
-  std::string s = replaced(case_script(), "block -0.002 0.002 -0.002 0.002 0.0 0.05", "block -0.005 0.005 -0.005 0.005 0.0 0.05");
+  std::string s =
+      replaced(case_script(), "block -0.002 0.002 -0.002 0.002 0.0 0.05", "block -0.005 0.005 -0.005 0.005 0.0 0.05");
   s = replaced(s, "neighbor        1.0e-3 bin", "neighbor        1.0e-4 bin");
   return replaced(s, "neigh_modify    delay 0", "neigh_modify    delay 0 every 1 check no");
 }
@@ -582,8 +592,9 @@ TEST_F(DemAdapterRun, HeartbeatsKeepAWindowLongerThanTheTimeoutAlive) {
   ASSERT_EQ(r.exit_code, 0) << r.output << log_of(dir, "dem");
   const std::string dem = log_of(dir, "dem");
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(dem, m, std::regex(R"(1 windows, 800 DEM steps, .*; ([0-9.]+) s in all: ([0-9.]+) s )"
-                                                   R"(in LIGGGHTS runs \((\d+) of them\))")))
+  ASSERT_TRUE(std::regex_search(dem, m,
+                                std::regex(R"(1 windows, 800 DEM steps, .*; ([0-9.]+) s in all: ([0-9.]+) s )"
+                                           R"(in LIGGGHTS runs \((\d+) of them\))")))
       << dem;
   const double liggghts_seconds = std::stod(m[2]);
   const int runs = std::stoi(m[3]);

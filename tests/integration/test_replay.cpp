@@ -61,9 +61,7 @@ RunResult run_pfc(const fs::path& dir) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(dir / "pfc.out")};
 }
 
-std::string dummy(const std::string& elements = "1000") {
-  return "[--elements, \"" + elements + "\"]";
-}
+std::string dummy(const std::string& elements = "1000") { return "[--elements, \"" + elements + "\"]"; }
 
 // The data messages of a trace: (field, window) -> payload.
 std::map<std::pair<std::string, std::uint64_t>, std::vector<std::byte>> data_of(const fs::path& trace_file) {
@@ -91,8 +89,8 @@ TEST(Replay, PlaysARecordedParticipantBitwiseAndFindsTheOthersUnchanged) {
 
   // The dem dummy checked every particle_forces bitwise against what the recorded fluid sent.
   const std::string dem_log = read_text(replayed / "run" / "logs" / "dem.log");
-  EXPECT_NE(dem_log.find("pfc-dummy 'dem': " + std::to_string(kWindows) + " windows, " +
-                         std::to_string(kWindows - 1) + " arrays checked, 0 mismatches"),
+  EXPECT_NE(dem_log.find("pfc-dummy 'dem': " + std::to_string(kWindows) + " windows, " + std::to_string(kWindows - 1) +
+                         " arrays checked, 0 mismatches"),
             std::string::npos)
       << dem_log;
   // The replay found every particle_state equal to the recorded one.

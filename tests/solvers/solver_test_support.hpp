@@ -148,8 +148,8 @@ inline Table read_print_file(const fs::path& file) {
         t.names.push_back((*it)[1].str());
       continue;
     }
-    if (t.names.empty()) throw std::runtime_error(file.string() + ": no title line naming the columns before line " +
-                                                  std::to_string(n));
+    if (t.names.empty())
+      throw std::runtime_error(file.string() + ": no title line naming the columns before line " + std::to_string(n));
     std::vector<double> row;
     std::istringstream ss(line);
     for (std::string c; ss >> c;) row.push_back(detail::parse_number(c, file, n));

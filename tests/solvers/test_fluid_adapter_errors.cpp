@@ -53,7 +53,8 @@ TEST(FluidAdapterErrors, UnknownInterpolationIsNamedWithTheKnownOnes) {
 TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreReportedAndStopTheRunWhenAsked) {
   const auto dir = copy_case("settling_sphere", "outside");
   edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.01 0 0.06 0 0.01");
-  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.005 0.058 0.005");
+  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)",
+       "create_atoms 1 single 0.005 0.058 0.005");
   edit(dir / "fluid/constant/couplingProperties", R"(outsideParticles\s+\w+;)", "outsideParticles stop;");
   const auto r = run_pfc(dir / "case.yaml");
   EXPECT_NE(r.exit_code, 0);
@@ -100,7 +101,8 @@ TEST(FluidAdapterErrors, RemovingOutsideParticlesWithoutTheFieldInTheCaseFileIsR
 TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreCountedInTheMonitorsWhenWarned) {
   const auto dir = copy_case("settling_sphere", "outside-warn");
   edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.01 0 0.06 0 0.01");
-  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.005 0.058 0.005");
+  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)",
+       "create_atoms 1 single 0.005 0.058 0.005");
   edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: 0.02");
   const auto r = run_pfc(dir / "case.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;

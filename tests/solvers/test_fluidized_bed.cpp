@@ -57,7 +57,8 @@ TEST(FluidizedBed, ShortRunPressureDropCarriesTheBedWeight) {
   const double rho_p = value_in(dem, R"(density constant\s+([-+.eE0-9]+))");
   const double rho_f = value_in(transport, R"(\brho\s+([-+.eE0-9]+);)");
   const double nu_f = value_in(transport, R"(\bnu\s+([-+.eE0-9]+);)");
-  const double u_inlet = value_in(read_file(dir / "fluid" / "0" / "U"), R"(inlet\s*\{[^}]*uniform \(0 0 ([-+.eE0-9]+)\))");
+  const double u_inlet =
+      value_in(read_file(dir / "fluid" / "0" / "U"), R"(inlet\s*\{[^}]*uniform \(0 0 ([-+.eE0-9]+)\))");
   const double window = value_in(case_file, R"(window:\s*([-+.eE0-9]+))");
   const double end = value_in(case_file, R"(\bend:\s*([-+.eE0-9]+))");
   ASSERT_EQ(n_particles, 9240);
@@ -84,8 +85,8 @@ TEST(FluidizedBed, ShortRunPressureDropCarriesTheBedWeight) {
   for (const auto& row : m.rows) {
     const bool ok = row[c_particles] == n_particles && row[c_outside] == 0 && row[c_newton] <= 1e-10;
     if (!ok && ++bad_rows <= 5)
-      ADD_FAILURE() << "window at t = " << row[c_time] << ": " << row[c_particles] << " particles, "
-                    << row[c_outside] << " outside the fluid mesh, Newton's-third-law error " << row[c_newton];
+      ADD_FAILURE() << "window at t = " << row[c_time] << ": " << row[c_particles] << " particles, " << row[c_outside]
+                    << " outside the fluid mesh, Newton's-third-law error " << row[c_newton];
     worst_newton = std::max(worst_newton, row[c_newton]);
   }
   EXPECT_EQ(bad_rows, 0u) << "windows with a lost particle or a Newton error > 1e-10";
@@ -143,8 +144,9 @@ TEST(FluidizedBed, ShortRunPressureDropCarriesTheBedWeight) {
   EXPECT_NEAR(imbalance, 0.0, 0.02) << "mean (fluid force on the particles - (dP - rho_f g H) A) / W over the second "
                                        "half: the gas does not pay for the force the particles get";
 
-  std::printf("[fluidized_bed] %zu windows in %.0f s wall: dP* window 1 %.3f (Beetstra fixed bed %.3f, eps %.3f; "
-              "window 0 %.3f), second half mean %.3f std %.3f; gas momentum imbalance %+.4f W; Newton error <= %.2e\n",
-              m.rows.size(), wall, dp_star[1], fixed_bed, eps, dp_star[0], mean, std_dev, imbalance, worst_newton);
+  std::printf(
+      "[fluidized_bed] %zu windows in %.0f s wall: dP* window 1 %.3f (Beetstra fixed bed %.3f, eps %.3f; "
+      "window 0 %.3f), second half mean %.3f std %.3f; gas momentum imbalance %+.4f W; Newton error <= %.2e\n",
+      m.rows.size(), wall, dp_star[1], fixed_bed, eps, dp_star[0], mean, std_dev, imbalance, worst_newton);
   if (!HasFailure()) fs::remove_all(dir);
 }

@@ -67,9 +67,11 @@ Outcome run_settling(const std::string& name, const Settling& s) {
     edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.04 0 0.1 0 0.04");
     // Neighbour bins scale with the skin: keep their number small in the larger box.
     edit(dir / "dem/in.liggghts", R"(neighbor\s+0.0001 bin)", "neighbor 0.002 bin");
-    edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.02 0.09 0.02");
+    edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)",
+         "create_atoms 1 single 0.02 0.09 0.02");
   } else {
-    edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)", "create_atoms 1 single 0.005 0.045 0.005");
+    edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005)",
+         "create_atoms 1 single 0.005 0.045 0.005");
   }
   edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: " + number(s.end));
 
@@ -110,8 +112,8 @@ TEST(SettlingSphere, StokesTerminalVelocityWithinOnePercentOfAnalytic) {
 }
 
 TEST(SettlingSphere, SchillerNaumannAndDiFeliceMatchTheValidationNumbers) {
-  for (const auto& [law, reference] : std::vector<std::pair<std::string, double>>{{"schiller_naumann", 0.1373},
-                                                                                  {"di_felice", 0.1286}}) {
+  for (const auto& [law, reference] :
+       std::vector<std::pair<std::string, double>>{{"schiller_naumann", 0.1373}, {"di_felice", 0.1286}}) {
     Settling s;
     s.law = law;
     const auto o = run_settling(law, s);

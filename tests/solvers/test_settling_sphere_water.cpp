@@ -104,9 +104,10 @@ void expect_terminal(const Settled& s, const Physics& p, const char* what) {
                                         << (p.rho_p - 2 * p.rho_f) * p.g * p.d * p.d / (18 * p.mu);
   EXPECT_NEAR(s.v_end, s.v_before, 1e-3 * v_t) << what << ": not yet terminal";
   EXPECT_LE(s.newton_error, 1e-10) << what << ": sum of forces sent to the DEM vs momentum given to the fluid";
-  std::printf("[settling_water] %s: v(%.3g s) = %.7f m/s, Stokes with buoyancy %.7f, error %+.3f%%; Newton error "
-              "%.2e; %.1f s wall\n",
-              what, s.t_end, s.v_end, v_t, 100 * (s.v_end / v_t - 1), s.newton_error, s.seconds);
+  std::printf(
+      "[settling_water] %s: v(%.3g s) = %.7f m/s, Stokes with buoyancy %.7f, error %+.3f%%; Newton error "
+      "%.2e; %.1f s wall\n",
+      what, s.t_end, s.v_end, v_t, 100 * (s.v_end / v_t - 1), s.newton_error, s.seconds);
 }
 
 }  // namespace

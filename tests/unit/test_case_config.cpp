@@ -23,10 +23,10 @@ namespace fs = std::filesystem;
 namespace {
 
 using Vars = std::vector<std::pair<std::string, std::string>>;
-using ::testing::HasSubstr;
 using pfc::transport::MpiSettings;
 using pfc::transport::settings_of;
 using pfc::transport::ZmqSettings;
+using ::testing::HasSubstr;
 
 // Two participants exchanging one field each way; every test edits a copy.
 // Line numbers matter to the tests that check positions (1-based):
@@ -222,7 +222,8 @@ trace:
   EXPECT_DOUBLE_EQ(c.transport.timeout, 2.5);
   EXPECT_DOUBLE_EQ(c.transport.connect_timeout, 7);
   // The selected transport's keys are kept; the others' are checked, not kept.
-  EXPECT_EQ(settings_of<MpiSettings>(c.transport).mpirun_args, (std::vector<std::string>{"--oversubscribe", "-np", "4"}));
+  EXPECT_EQ(settings_of<MpiSettings>(c.transport).mpirun_args,
+            (std::vector<std::string>{"--oversubscribe", "-np", "4"}));
   EXPECT_EQ(c.scheme.order, (std::vector<std::string>{"dem", "fluid"}));
   EXPECT_TRUE(c.trace.enabled);
   EXPECT_EQ(c.trace.file, (dir_ / "run" / "out.h5").string());
@@ -338,9 +339,7 @@ TEST_F(CaseConfigFile, TwoDocumentsAreRefused) {
   EXPECT_THAT(message, HasSubstr("remove the '---' separators"));
 }
 
-TEST_F(CaseConfigFile, LeadingDocumentMarkerIsOneDocument) {
-  EXPECT_NO_THROW(load("---\n" + std::string(kValidCase)));
-}
+TEST_F(CaseConfigFile, LeadingDocumentMarkerIsOneDocument) { EXPECT_NO_THROW(load("---\n" + std::string(kValidCase))); }
 
 // yaml-cpp 0.7's LoadAll never returned on this input (found by fuzz_case_config).
 TEST_F(CaseConfigFile, ScalarWithTrailingCommaEndsAsAUserError) {
@@ -427,8 +426,9 @@ using CaseConfigValues = CaseConfigTest;
 
 TEST_F(CaseConfigValues, WindowNotANumber) {
   const auto message = error_of(replaced(kValidCase, "window: 1.0e-3", "window: \"abc\""));
-  EXPECT_EQ(message, at(3, 11) + "time.window: 'abc' is not a number; expected the coupling window in seconds, > 0, "
-                                 "e.g. 1.0e-3");
+  EXPECT_EQ(message, at(3, 11) +
+                         "time.window: 'abc' is not a number; expected the coupling window in seconds, > 0, "
+                         "e.g. 1.0e-3");
 }
 
 TEST_F(CaseConfigValues, NumberWithTrailingText) {
@@ -456,7 +456,8 @@ TEST_F(CaseConfigValues, TimeoutMustBePositive) {
 }
 
 TEST_F(CaseConfigLoad, TheZmqTransportReadsItsKeys) {
-  const auto c = load(std::string(kValidCase) + "transport:\n  zmq_protocol: tcp\n  tcp_host: node1\n  tcp_port: 5555\n");
+  const auto c =
+      load(std::string(kValidCase) + "transport:\n  zmq_protocol: tcp\n  tcp_host: node1\n  tcp_port: 5555\n");
   const auto& zmq = settings_of<ZmqSettings>(c.transport);
   EXPECT_EQ(zmq.protocol, "tcp");
   EXPECT_EQ(zmq.tcp_host, "node1");
@@ -506,8 +507,9 @@ TEST_F(CaseConfigValues, TraceEnabledNotABoolean) {
 
 TEST_F(CaseConfigValues, FormatVersionMustBe1) {
   const auto message = error_of(replaced(kValidCase, "pfc_case: 1", "pfc_case: 2"));
-  EXPECT_EQ(message, at(1, 11) + "pfc_case: format version 2 is not supported; this pfc reads version 1: write "
-                                 "pfc_case: 1 (see docs/case-file.md)");
+  EXPECT_EQ(message, at(1, 11) +
+                         "pfc_case: format version 2 is not supported; this pfc reads version 1: write "
+                         "pfc_case: 1 (see docs/case-file.md)");
 }
 
 TEST_F(CaseConfigValues, FormatVersionNotAnInteger) {
@@ -552,9 +554,10 @@ using CaseConfigTime = CaseConfigTest;
 
 TEST_F(CaseConfigTime, DtThatDoesNotDivideTheWindow) {
   const auto message = error_of(replaced(kValidCase, "dt: 1.0e-5", "dt: 3.0e-4"));
-  EXPECT_EQ(message, at(15, 9) + "participants[1].dt: dt = 0.0003 s does not divide the window 0.001 s "
-                                 "(window/dt = 3.33333333333); a participant takes a whole number of steps per window: "
-                                 "use dt = window/N, e.g. 0.000333333333333 (N=3) or 0.00025 (N=4)");
+  EXPECT_EQ(message, at(15, 9) +
+                         "participants[1].dt: dt = 0.0003 s does not divide the window 0.001 s "
+                         "(window/dt = 3.33333333333); a participant takes a whole number of steps per window: "
+                         "use dt = window/N, e.g. 0.000333333333333 (N=3) or 0.00025 (N=4)");
 }
 
 TEST_F(CaseConfigTime, DtLongerThanTheWindow) {
@@ -566,9 +569,10 @@ TEST_F(CaseConfigTime, DtLongerThanTheWindow) {
 
 TEST_F(CaseConfigTime, EndThatIsNotAWholeNumberOfWindows) {
   const auto message = error_of(replaced(kValidCase, "end: 0.01", "end: 0.0105"));
-  EXPECT_EQ(message, at(4, 8) + "time.end: end = 0.0105 s is not a whole number of windows of 0.001 s "
-                                "(end/window = 10.5); a run is a whole number of windows: use end = N * window, "
-                                "e.g. 0.01 (N=10) or 0.011 (N=11)");
+  EXPECT_EQ(message, at(4, 8) +
+                         "time.end: end = 0.0105 s is not a whole number of windows of 0.001 s "
+                         "(end/window = 10.5); a run is a whole number of windows: use end = N * window, "
+                         "e.g. 0.01 (N=10) or 0.011 (N=11)");
 }
 
 TEST_F(CaseConfigTime, EndShorterThanAWindow) {
@@ -596,9 +600,10 @@ TEST_F(CaseConfigParticipants, EmptyList) {
 
 TEST_F(CaseConfigParticipants, NeededFieldThatNobodyOffers) {
   const auto message = error_of(replaced(kValidCase, "needs: [forces]", "needs: [forcs]"));
-  EXPECT_EQ(message, at(17, 13) + "participants[1].needs[0]: participant 'dem' needs field 'forcs' that no "
-                                  "participant offers; did you mean 'forces'? add it to the offers of the "
-                                  "participant that computes it (offered fields: forces, state)");
+  EXPECT_EQ(message, at(17, 13) +
+                         "participants[1].needs[0]: participant 'dem' needs field 'forcs' that no "
+                         "participant offers; did you mean 'forces'? add it to the offers of the "
+                         "participant that computes it (offered fields: forces, state)");
 }
 
 TEST_F(CaseConfigParticipants, FieldOfferedTwice) {
@@ -616,7 +621,8 @@ TEST_F(CaseConfigParticipants, FieldNeededByItsOwnProducer) {
 
 TEST_F(CaseConfigParticipants, FieldListedTwice) {
   const auto message = error_of(replaced(kValidCase, "needs: [forces]", "needs: [forces, forces]"));
-  EXPECT_THAT(message, HasSubstr(at(17, 21) + "participants[1].needs[1]: field 'forces' is listed twice; list it once"));
+  EXPECT_THAT(message,
+              HasSubstr(at(17, 21) + "participants[1].needs[1]: field 'forces' is listed twice; list it once"));
 }
 
 // ---------------------------------------------------------------------------
@@ -634,8 +640,9 @@ TEST_F(CaseConfigOrder, UnknownParticipant) {
 
 TEST_F(CaseConfigOrder, MissingParticipant) {
   const auto message = error_of(std::string(kValidCase) + "scheme:\n  order: [dem]\n");
-  EXPECT_EQ(message, at(19, 10) + "scheme.order: participant 'fluid' is missing; list every participant exactly once, "
-                                  "e.g. order: [fluid, dem]");
+  EXPECT_EQ(message, at(19, 10) +
+                         "scheme.order: participant 'fluid' is missing; list every participant exactly once, "
+                         "e.g. order: [fluid, dem]");
 }
 
 TEST_F(CaseConfigOrder, ParticipantTwice) {
@@ -661,8 +668,7 @@ TEST_F(CaseConfigSubstitution, FromVarsThenEnvironment) {
   ::unsetenv("PFC_TEST_CASE_SUFFIX");
   ::unsetenv("pfc_bin");
   EXPECT_EQ(c.participants[1].executable, (dir_ / "bin" / "tool").string());
-  EXPECT_EQ(c.participants[1].args,
-            (std::vector<std::string>{"--name=from_env", "$plain", (dir_ / "bin").string()}));
+  EXPECT_EQ(c.participants[1].args, (std::vector<std::string>{"--name=from_env", "$plain", (dir_ / "bin").string()}));
 }
 
 TEST_F(CaseConfigSubstitution, InPaths) {
@@ -675,15 +681,18 @@ TEST_F(CaseConfigSubstitution, InPaths) {
 }
 
 TEST_F(CaseConfigSubstitution, UnknownVariableNamesTheKey) {
-  std::string yaml = replaced(kValidCase, "executable: ./solver\n    dt: 1.0e-5", "executable: ${pfc_bn}/solver\n    dt: 1.0e-5");
+  std::string yaml =
+      replaced(kValidCase, "executable: ./solver\n    dt: 1.0e-5", "executable: ${pfc_bn}/solver\n    dt: 1.0e-5");
   const auto message = error_of(yaml, {{"pfc_bin", dir_.string()}});
-  EXPECT_EQ(message, at(14, 17) + "participants[1].executable: unknown variable '${pfc_bn}'; did you mean 'pfc_bin'? "
-                                  "set the environment variable pfc_bn or correct the name (variables given by pfc: "
-                                  "pfc_bin)");
+  EXPECT_EQ(message, at(14, 17) +
+                         "participants[1].executable: unknown variable '${pfc_bn}'; did you mean 'pfc_bin'? "
+                         "set the environment variable pfc_bn or correct the name (variables given by pfc: "
+                         "pfc_bin)");
 }
 
 TEST_F(CaseConfigSubstitution, UnknownVariableInArgs) {
-  const auto message = error_of(replaced(kValidCase, "    dt: 1.0e-3\n", "    dt: 1.0e-3\n    args: [a, \"${nope}\"]\n"));
+  const auto message =
+      error_of(replaced(kValidCase, "    dt: 1.0e-3\n", "    dt: 1.0e-3\n    args: [a, \"${nope}\"]\n"));
   EXPECT_THAT(message, HasSubstr(at(10, 15) + "participants[0].args[1]: unknown variable '${nope}'"));
 }
 
@@ -705,14 +714,16 @@ TEST_F(CaseConfigPaths, BareNameIsLookedUpInPath) {
 }
 
 TEST_F(CaseConfigPaths, BareNameNotInPath) {
-  const auto message =
-      error_of(replaced(kValidCase, "executable: ./solver\n    dt: 1.0e-5", "executable: no-such-solver-xyz\n    dt: 1.0e-5"));
-  EXPECT_EQ(message, at(14, 17) + "participants[1].executable: 'no-such-solver-xyz' is not found in PATH; give the "
-                                  "program's path (relative to the case folder or absolute) or add its folder to PATH");
+  const auto message = error_of(
+      replaced(kValidCase, "executable: ./solver\n    dt: 1.0e-5", "executable: no-such-solver-xyz\n    dt: 1.0e-5"));
+  EXPECT_EQ(message, at(14, 17) +
+                         "participants[1].executable: 'no-such-solver-xyz' is not found in PATH; give the "
+                         "program's path (relative to the case folder or absolute) or add its folder to PATH");
 }
 
 TEST_F(CaseConfigPaths, MissingExecutableShowsTheExpandedPath) {
-  std::string yaml = replaced(kValidCase, "executable: ./solver\n    dt: 1.0e-5", "executable: ${pfc_bin}/pfc-dummy\n    dt: 1.0e-5");
+  std::string yaml =
+      replaced(kValidCase, "executable: ./solver\n    dt: 1.0e-5", "executable: ${pfc_bin}/pfc-dummy\n    dt: 1.0e-5");
   const auto message = error_of(yaml, {{"pfc_bin", (dir_ / "bin").string()}});
   EXPECT_THAT(message, HasSubstr(at(14, 17) + "participants[1].executable: '${pfc_bin}/pfc-dummy' (= '" +
                                  (dir_ / "bin" / "pfc-dummy").string() +
@@ -747,7 +758,8 @@ TEST_F(CaseConfigPaths, RelativeToTheCaseFolderNotTheCurrentOne) {
 }
 
 TEST_F(CaseConfigPaths, MissingWorkingDirectory) {
-  const auto message = error_of(replaced(kValidCase, "    dt: 1.0e-5\n", "    dt: 1.0e-5\n    working_directory: nowhere\n"));
+  const auto message =
+      error_of(replaced(kValidCase, "    dt: 1.0e-5\n", "    dt: 1.0e-5\n    working_directory: nowhere\n"));
   EXPECT_THAT(message, HasSubstr(at(16, 24) + "participants[1].working_directory: 'nowhere' (= '" +
                                  (dir_ / "nowhere").string() + "') is not an existing folder; create it"));
 }
@@ -776,8 +788,8 @@ TEST_F(CaseConfigReport, ListsEveryProblemOnePerLineInFileOrder) {
   const auto message = error_of(yaml);
   const auto lines = lines_of(message);
   ASSERT_EQ(lines.size(), 6u) << message;
-  const std::vector<std::string> keys{"pfc_case", "time.end", "participants[0].role", "participants[1].dt",
-                                      "participants[1].needs[0]", "extra"};
+  const std::vector<std::string> keys{
+      "pfc_case", "time.end", "participants[0].role", "participants[1].dt", "participants[1].needs[0]", "extra"};
   // Every line: <file>:<line>:<col>: <key path>: <what>; <fix>, in file order.
   const std::regex form("(.+):([0-9]+):([0-9]+): ([^ ]+): (.+); (.+)");
   int previous_line = 0;
@@ -809,5 +821,6 @@ TEST_F(CaseConfigLoad, ReadsSetupCommandsAndEnvironment) {
 TEST_F(CaseConfigParticipants, EnvironmentEntryWithoutEqualsSignIsNamed) {
   const auto message =
       error_of(replaced(kValidCase, "    offers: [forces]\n", "    offers: [forces]\n    env: [JUSTANAME]\n"));
-  EXPECT_THAT(message, HasSubstr("participants[0].env[0]: 'JUSTANAME' is not NAME=value; write each variable as NAME=value"));
+  EXPECT_THAT(message,
+              HasSubstr("participants[0].env[0]: 'JUSTANAME' is not NAME=value; write each variable as NAME=value"));
 }

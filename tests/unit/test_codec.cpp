@@ -249,8 +249,15 @@ TEST(Codec, ChecksumIsPlainXxh3ForEveryLengthAndSlicing) {
 }
 
 TEST(Handshake, HelloAndWelcomeRoundTrip) {
-  Hello h{"dem", "dem", kVersion, {"particle_state"}, {"particle_forces", "body_kinematics"}, "0123456789abcdef", 42,
-          "host", "ipc:///tmp/pfc-1/dem.ipc"};
+  Hello h{"dem",
+          "dem",
+          kVersion,
+          {"particle_state"},
+          {"particle_forces", "body_kinematics"},
+          "0123456789abcdef",
+          42,
+          "host",
+          "ipc:///tmp/pfc-1/dem.ipc"};
   const Hello back = decode_hello(encode_hello(h));
   EXPECT_EQ(back.name, "dem");
   EXPECT_EQ(back.needs.size(), 2u);

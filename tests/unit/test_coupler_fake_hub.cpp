@@ -5,9 +5,9 @@
 // messages for a malformed message, a wrong sender, an unknown field and a
 // participant's own error. Real case files (load_case), the real coupling
 // scheme and the real codec; only the transport is replaced.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <fmt/format.h>
 #include <stdlib.h>
 
 #include <chrono>
@@ -32,11 +32,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-using ::testing::HasSubstr;
 using pfc::protocol::ElementType;
 using pfc::protocol::Header;
 using pfc::protocol::MessageKind;
 using pfc::transport::HubMessage;
+using ::testing::HasSubstr;
 using Milliseconds = std::chrono::milliseconds;
 
 struct Sent {
@@ -260,10 +260,10 @@ participants:
   std::vector<std::string> walk;
   for (const auto& line : hub.log)
     if (line.find("advance") != std::string::npos || line.find("ack") != std::string::npos) walk.push_back(line);
-  EXPECT_EQ(walk, (std::vector<std::string>{"-> consumer advance 0", "<- consumer ack 0", "-> source advance 0",
-                                            "<- source ack 0", "<- consumer ack 1", "-> source advance 1",
-                                            "<- source ack 1", "<- consumer ack 2", "-> source advance 2",
-                                            "<- source ack 2"}));
+  EXPECT_EQ(walk,
+            (std::vector<std::string>{"-> consumer advance 0", "<- consumer ack 0", "-> source advance 0",
+                                      "<- source ack 0", "<- consumer ack 1", "-> source advance 1", "<- source ack 1",
+                                      "<- consumer ack 2", "-> source advance 2", "<- source ack 2"}));
 }
 
 TEST_F(CouplerTest, SilenceNamesTheParticipantTheSyncPointAndTheWait) {
@@ -314,8 +314,9 @@ TEST_F(CouplerTest, AMalformedMessageNamesItsSender) {
     }
   };
   pfc::coupler::Coupler coupler(config, hub);
-  EXPECT_THAT(failure(coupler),
-              HasSubstr("participant 'dem' sent a malformed message at sync point 0 (t = 0 s): payload checksum mismatch"));
+  EXPECT_THAT(
+      failure(coupler),
+      HasSubstr("participant 'dem' sent a malformed message at sync point 0 (t = 0 s): payload checksum mismatch"));
 }
 
 TEST_F(CouplerTest, AMessageClaimingAnotherSenderIsRefused) {
@@ -360,8 +361,9 @@ TEST_F(CouplerTest, AParticipantsErrorEndsTheRunWithItsText) {
     }
   };
   pfc::coupler::Coupler coupler(config, hub);
-  EXPECT_THAT(failure(coupler),
-              HasSubstr("participant 'dem' reported an error at sync point 0 (t = 0 s): dem: particle left the domain"));
+  EXPECT_THAT(
+      failure(coupler),
+      HasSubstr("participant 'dem' reported an error at sync point 0 (t = 0 s): dem: particle left the domain"));
   for (const auto& s : hub.sent)
     EXPECT_FALSE(s.header.kind == MessageKind::error && s.participant == 1) << "dem has stopped: not told again";
 }

@@ -10,8 +10,8 @@
 
 namespace {
 
-using pfc::models::DragInput;
 using pfc::models::drag_law_names;
+using pfc::models::DragInput;
 using pfc::models::make_drag_law;
 using pfc::models::stokes_ksl;
 

@@ -14,15 +14,15 @@
 
 namespace {
 
-using ::testing::HasSubstr;
 using pfc::UserError;
+using pfc::models::drag_law_names;
+using pfc::models::drag_laws;
 using pfc::models::DragInput;
 using pfc::models::DragLaw;
 using pfc::models::DragLawInfo;
-using pfc::models::drag_law_names;
-using pfc::models::drag_laws;
 using pfc::models::make_drag_law;
 using pfc::models::register_drag_law;
+using ::testing::HasSubstr;
 
 const std::vector<std::string> kBuiltIn{"stokes",       "schiller_naumann", "di_felice",
                                         "ergun_wen_yu", "beetstra",         "koch_hill"};
@@ -78,9 +78,13 @@ TEST(DragLawRegistry, RegistersALawAtRunTimeOnce) {
   const auto law = make_drag_law("test_scaled_stokes");
   EXPECT_DOUBLE_EQ(law->ksl({1.0, 1e-3, 1000.0, 1e-3, 0.0}), 1.01 * 9.42477796076938e-6);
   EXPECT_THAT(message_of([&] { register_drag_law(info); }), HasSubstr("'test_scaled_stokes' exists already"));
-  EXPECT_THAT(message_of([] { register_drag_law({"beetstra", "again", [] { return make_drag_law("stokes"); }}); }),
+  EXPECT_THAT(message_of([] {
+                register_drag_law({"beetstra", "again", [] { return make_drag_law("stokes"); }});
+              }),
               HasSubstr("'beetstra' exists already"));
-  EXPECT_THAT(message_of([] { register_drag_law({"", "no name", [] { return make_drag_law("stokes"); }}); }),
+  EXPECT_THAT(message_of([] {
+                register_drag_law({"", "no name", [] { return make_drag_law("stokes"); }});
+              }),
               HasSubstr("has no name"));
   EXPECT_THAT(message_of([] { register_drag_law({"test_no_factory", "none", nullptr}); }), HasSubstr("no factory"));
 }

@@ -45,12 +45,9 @@ std::map<std::string, Row> table_from_fields_md() {
 // The shape as protocols/fields.md writes it, from the header's layout rule.
 std::string shape_of(const fields::FieldSpec& f) {
   switch (f.layout) {
-    case fields::Layout::particle_rows:
-      return "[N, " + std::to_string(f.width) + "]";
-    case fields::Layout::tag_list:
-      return "[M]";
-    case fields::Layout::single_row:
-      return "[" + std::to_string(f.width) + "]";
+    case fields::Layout::particle_rows: return "[N, " + std::to_string(f.width) + "]";
+    case fields::Layout::tag_list: return "[M]";
+    case fields::Layout::single_row: return "[" + std::to_string(f.width) + "]";
   }
   return "?";
 }
@@ -74,7 +71,8 @@ TEST(FieldsSpec, EveryFieldOfFieldsMdIsInTheHeader) {
   const auto table = table_from_fields_md();
   ASSERT_GE(table.size(), 7u) << "the field table of protocols/fields.md lost rows (or its format changed)";
   for (const auto& [name, row] : table)
-    EXPECT_NE(fields::find(name.c_str()), nullptr) << "protocols/fields.md has field " << name << ", fields.hpp does not";
+    EXPECT_NE(fields::find(name.c_str()), nullptr)
+        << "protocols/fields.md has field " << name << ", fields.hpp does not";
   EXPECT_EQ(table.size(), std::size(fields::kAll));
 }
 

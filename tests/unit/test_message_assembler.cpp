@@ -8,11 +8,11 @@
 #include <memory>
 #include <vector>
 
+#include "../../core/transport/mpi_trace_copies.hpp"  // internal to the MPI transport
 #include "pfc/protocol/codec.hpp"
 #include "pfc/transport/buffer_pool.hpp"
 #include "pfc/transport/hash_worker.hpp"
 #include "pfc/transport/message_assembler.hpp"
-#include "../../core/transport/mpi_trace_copies.hpp"  // internal to the MPI transport
 
 namespace {
 

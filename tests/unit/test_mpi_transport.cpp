@@ -34,7 +34,7 @@ using pfc::protocol::MessageKind;
 using pfc::transport::HubMessage;
 
 constexpr const char* kInsideJob = "PFC_MPI_UNIT_JOB";
-constexpr std::size_t kLargeDoubles = 400000;  // 3.2 MB: four chunks and a trailer
+constexpr std::size_t kLargeDoubles = 400000;     // 3.2 MB: four chunks and a trailer
 constexpr std::size_t kWelcomeBytes = 300 << 10;  // more than kInlineBytes: header and chunks
 
 bool inside_job() { return std::getenv(kInsideJob) != nullptr; }

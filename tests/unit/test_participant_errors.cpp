@@ -209,8 +209,8 @@ TEST(ParticipantErrors, CorruptedHeaderFromTheCouplerIsReportedOnceAndThrown) {
       << text;
   const auto next = coupler.receive();
   ASSERT_TRUE(next.has_value());
-  EXPECT_EQ(next->header.kind, MessageKind::heartbeat) << "fail() after the report must send nothing: "
-                                                       << text_of(*next);
+  EXPECT_EQ(next->header.kind, MessageKind::heartbeat)
+      << "fail() after the report must send nothing: " << text_of(*next);
   const Outcome& outcome = participant.join();
   EXPECT_EQ(outcome.type, "MalformedMessage") << outcome.what;
   EXPECT_EQ(outcome.what, text);
@@ -236,7 +236,8 @@ TEST(ParticipantErrors, TruncatedFrameFromAPeerIsReportedAndThrown) {
   ASSERT_TRUE(report.has_value()) << "the participant reported nothing";
   EXPECT_EQ(report->header.kind, MessageKind::error);
   const std::string text = text_of(*report);
-  EXPECT_NE(text.find("participant 'fluid' received a malformed message while waiting for window 0: "), std::string::npos)
+  EXPECT_NE(text.find("participant 'fluid' received a malformed message while waiting for window 0: "),
+            std::string::npos)
       << text;
   EXPECT_NE(text.find("40 bytes"), std::string::npos) << "the decoder's own words on what was wrong: " << text;
   const Outcome& outcome = participant.join();
@@ -391,8 +392,9 @@ TEST(ParticipantErrors, PfcFluidFoamReportsAMalformedFrameAndExitsWithTheInterna
             std::string::npos)
       << text_of(*report);
   EXPECT_EQ(exit_code_of(fluid, 60s), pfc::exit_code::kInternalError) << read_file(fluid.output);
-  EXPECT_NE(read_file(fluid.output).find("pfcFluidFoam: internal error (a bug of pfcFluidFoam; please report it): "
-                                         "participant 'fluid' received a malformed message"),
+  EXPECT_NE(read_file(fluid.output)
+                .find("pfcFluidFoam: internal error (a bug of pfcFluidFoam; please report it): "
+                      "participant 'fluid' received a malformed message"),
             std::string::npos)
       << read_file(fluid.output);
   fs::remove_all(dir);

@@ -12,7 +12,6 @@
 
 namespace {
 
-using ::testing::HasSubstr;
 using pfc::UserError;
 using pfc::models::beta_from_ksl;
 using pfc::models::drag_force;
@@ -23,6 +22,7 @@ using pfc::models::pressure_gradient_force;
 using pfc::models::pressure_gradient_force_kinematic;
 using pfc::models::slip_speed;
 using pfc::models::Vec3;
+using ::testing::HasSubstr;
 
 constexpr double kRel = 2e-6;
 
@@ -82,9 +82,7 @@ TEST(ParticleFluidErgunBed, PressureDropOfTheValidationNotes) {
   //   1.75 * 10 * 0.002^2 * 0.5487 / (0.4513^3 * 1e-3) = 0.418 Pa/m; (1473.9 + 0.4) * 0.0156 = 23.0 Pa.
   const auto law = make_drag_law("ergun_wen_yu");
   const double eps = 0.4513, length = 0.0156, d = 1e-3;
-  const struct {
-    double u_superficial, dp;
-  } points[] = {{0.002, 23.0}, {0.01, 115.1}, {0.02, 230.5}};
+  const struct { double u_superficial, dp; } points[] = {{0.002, 23.0}, {0.01, 115.1}, {0.02, 230.5}};
   for (const auto& p : points) {
     const double ksl = law->ksl({eps, d, 10.0, 1.5e-3, p.u_superficial / eps});
     const double dp = length * (1 - eps) * ksl * p.u_superficial / (particle_volume(d) * eps * eps);

@@ -12,13 +12,13 @@
 
 namespace {
 
-using ::testing::HasSubstr;
 using pfc::UserError;
 using pfc::models::drag_law_names;
 using pfc::models::make_drag_law;
 using pfc::models::particle_volume;
 using pfc::models::SettlingInput;
 using pfc::models::terminal_velocity;
+using ::testing::HasSubstr;
 
 // The CFDEMcoupling settling case: d = 100 um, rho_p = 3000, rho_f = 10, mu = 1e-4, g = 9.81.
 const SettlingInput kCase{100e-6, 3000.0, 10.0, 1e-4, 9.81};

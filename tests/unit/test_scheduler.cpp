@@ -23,14 +23,16 @@ CaseConfig load_with_scheme(const std::string& scheme_lines) {
   const fs::path exe = dir / "solver";
   std::ofstream(exe) << "#!/bin/sh\n";
   fs::permissions(exe, fs::perms::owner_all);
-  std::ofstream(dir / "case.yaml") << "pfc_case: 1\ntime:\n  window: 1.0e-3\n  end: 1.0e-2\n" << scheme_lines
-                                   << "participants:\n"
-                                      "  - {name: fluid, role: fluid, executable: ./solver, dt: 1.0e-3,\n"
-                                      "     offers: [particle_forces, body_traction], needs: [particle_state, body_kinematics]}\n"
-                                      "  - {name: dem, role: dem, executable: ./solver, dt: 1.0e-5,\n"
-                                      "     offers: [particle_state, contact_forces], needs: [particle_forces, body_kinematics]}\n"
-                                      "  - {name: body, role: body, executable: ./solver, dt: 1.0e-4,\n"
-                                      "     offers: [body_kinematics], needs: [body_traction, contact_forces]}\n";
+  std::ofstream(dir / "case.yaml")
+      << "pfc_case: 1\ntime:\n  window: 1.0e-3\n  end: 1.0e-2\n"
+      << scheme_lines
+      << "participants:\n"
+         "  - {name: fluid, role: fluid, executable: ./solver, dt: 1.0e-3,\n"
+         "     offers: [particle_forces, body_traction], needs: [particle_state, body_kinematics]}\n"
+         "  - {name: dem, role: dem, executable: ./solver, dt: 1.0e-5,\n"
+         "     offers: [particle_state, contact_forces], needs: [particle_forces, body_kinematics]}\n"
+         "  - {name: body, role: body, executable: ./solver, dt: 1.0e-4,\n"
+         "     offers: [body_kinematics], needs: [body_traction, contact_forces]}\n";
   return load_case((dir / "case.yaml").string());
 }
 

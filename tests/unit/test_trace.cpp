@@ -40,8 +40,7 @@ class TraceTest : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     dir_ = fs::temp_directory_path() /
-           (std::string("pfc-trace-") + info->test_suite_name() + "-" + info->name() + "-" +
-            std::to_string(getpid()));
+           (std::string("pfc-trace-") + info->test_suite_name() + "-" + info->name() + "-" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -78,8 +77,8 @@ struct Msg {
   Header header;
   std::vector<std::byte> payload;
 };
-Msg make_message(MessageKind kind, ElementType type, std::vector<std::uint64_t> shape,
-                 std::uint64_t seed, std::uint64_t sync_point = pfc::protocol::kNoSyncPoint,
+Msg make_message(MessageKind kind, ElementType type, std::vector<std::uint64_t> shape, std::uint64_t seed,
+                 std::uint64_t sync_point = pfc::protocol::kNoSyncPoint,
                  std::uint32_t field = pfc::protocol::kNoField) {
   Msg m;
   Header& h = m.header;
@@ -326,8 +325,8 @@ TEST_F(TraceSummary, NamesFieldsKindsAndSyncPoints) {
     }
   }
   const std::string s = TraceReader(file).summary();
-  for (const char* expected : {"fluidised-bed", "0123456789abcdef", "fluid", "dem", "velocity",
-                               "drag", "porosity", "advance", "data", "3 .. 5", "24.0 kB"})
+  for (const char* expected : {"fluidised-bed", "0123456789abcdef", "fluid", "dem", "velocity", "drag", "porosity",
+                               "advance", "data", "3 .. 5", "24.0 kB"})
     EXPECT_NE(s.find(expected), std::string::npos) << "'" << expected << "' missing in:\n" << s;
 }
 
@@ -463,14 +462,12 @@ TEST_F(TraceCrash, KillAtAnyMomentLeavesAReadablePrefix) {
     ASSERT_TRUE(killed_by_sigkill(child.kill_and_wait()));
 
     TraceReader reader(file);
-    RecordProperty("messages_after_kill_at_" + std::to_string(delay_ms) + "_ms",
-                   static_cast<int>(reader.size()));
+    RecordProperty("messages_after_kill_at_" + std::to_string(delay_ms) + "_ms", static_cast<int>(reader.size()));
     for (std::size_t i = 0; i < reader.size(); ++i) {
       const Header& h = reader.header(i);
       ASSERT_LT(h.sync_point, windows.size()) << "message " << i;
       expect_same_header(h, windows[h.sync_point][i % 3].header, i);
-      ASSERT_EQ(pfc::protocol::checksum(reader.payload(i).data(), h.payload_bytes),
-                h.payload_checksum)
+      ASSERT_EQ(pfc::protocol::checksum(reader.payload(i).data(), h.payload_bytes), h.payload_checksum)
           << "message " << i << " after a kill at " << delay_ms << " ms";
     }
   }

@@ -59,7 +59,8 @@ Header control(MessageKind kind, std::uint16_t sender, const std::string& text =
 zmq::message_t frame(const Header& h, const void* inline_payload = nullptr) {
   zmq::message_t m(pfc::protocol::kHeaderSize + (inline_payload ? h.payload_bytes : 0));
   pfc::protocol::encode_header(h, static_cast<std::byte*>(m.data()));
-  if (inline_payload) std::memcpy(static_cast<std::byte*>(m.data()) + pfc::protocol::kHeaderSize, inline_payload, h.payload_bytes);
+  if (inline_payload)
+    std::memcpy(static_cast<std::byte*>(m.data()) + pfc::protocol::kHeaderSize, inline_payload, h.payload_bytes);
   return m;
 }
 
@@ -138,8 +139,9 @@ TEST(ZmqHub, HandsOutAChunkedMessageWithItsTrailerWhole) {
   peers.b.send(frame(h), zmq::send_flags::none);
   const auto* bytes = reinterpret_cast<const std::byte*>(values.data());
   for (std::uint64_t off = 0; off < h.payload_bytes; off += pfc::transport::kChunkBytes)
-    peers.b.send(zmq::message_t(bytes + off, std::min<std::uint64_t>(pfc::transport::kChunkBytes, h.payload_bytes - off)),
-                 zmq::send_flags::none);
+    peers.b.send(
+        zmq::message_t(bytes + off, std::min<std::uint64_t>(pfc::transport::kChunkBytes, h.payload_bytes - off)),
+        zmq::send_flags::none);
   std::byte trailer[pfc::protocol::kTrailerSize];
   pfc::protocol::encode_trailer(pfc::protocol::checksum(values.data(), h.payload_bytes), trailer);
   peers.b.send(zmq::message_t(trailer, sizeof trailer), zmq::send_flags::none);

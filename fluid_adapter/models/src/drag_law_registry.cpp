@@ -30,8 +30,8 @@ void check_new(const std::vector<DragLawInfo>& laws, const DragLawInfo& info) {
   if (!info.make) throw UserError("register_drag_law: drag law '" + info.name + "' has no factory");
   for (const auto& law : laws)
     if (law.name == info.name)
-      throw UserError("register_drag_law: a drag law named '" + info.name + "' exists already; known drag laws: " +
-                      joined_names(laws));
+      throw UserError("register_drag_law: a drag law named '" + info.name +
+                      "' exists already; known drag laws: " + joined_names(laws));
 }
 
 std::vector<DragLawInfo>& registry() {

@@ -17,8 +17,7 @@ std::string str(double v) {
 }
 
 void require(bool ok, const char* quantity, double value, const char* range) {
-  if (!ok)
-    throw UserError(std::string("terminal_velocity: ") + quantity + " = " + str(value) + " is outside " + range);
+  if (!ok) throw UserError(std::string("terminal_velocity: ") + quantity + " = " + str(value) + " is outside " + range);
 }
 
 }  // namespace
@@ -66,8 +65,7 @@ SettlingResult terminal_velocity(const DragLaw& law, const SettlingInput& in, do
   for (int k = 0; residual(hi) < 0.0; ++k) {
     if (k == 200)
       throw UserError("terminal_velocity: the drag of law '" + std::string(law.name()) +
-                      "' does not balance the net weight " + str(target) + " N at any slip up to " + str(hi) +
-                      " m/s");
+                      "' does not balance the net weight " + str(target) + " N at any slip up to " + str(hi) + " m/s");
     lo = hi;
     hi *= 2.0;
   }

@@ -20,10 +20,9 @@ namespace pfc::protocol {
 namespace {
 
 // Offsets of the wire layout (protocols/README.md).
-constexpr std::size_t kOffMagic = 0, kOffVersion = 4, kOffKind = 6, kOffSender = 8,
-                      kOffReceiver = 10, kOffField = 12, kOffSyncPoint = 16, kOffTime = 24,
-                      kOffElementType = 32, kOffRank = 33, kOffFlags = 34, kOffReserved = 36,
-                      kOffShape = 40, kOffPayloadBytes = 72, kOffPayloadChecksum = 80,
+constexpr std::size_t kOffMagic = 0, kOffVersion = 4, kOffKind = 6, kOffSender = 8, kOffReceiver = 10, kOffField = 12,
+                      kOffSyncPoint = 16, kOffTime = 24, kOffElementType = 32, kOffRank = 33, kOffFlags = 34,
+                      kOffReserved = 36, kOffShape = 40, kOffPayloadBytes = 72, kOffPayloadChecksum = 80,
                       kOffHeaderChecksum = 88;
 static_assert(kOffShape + 8 * kMaxRank == kOffPayloadBytes);
 static_assert(kOffHeaderChecksum + 8 == kHeaderSize);
@@ -69,13 +68,15 @@ Header decode_header(const std::byte* in, std::size_t size, const DecodeLimits& 
     throw DecodeError(fmt::format("not a pfc message: magic 0x{:08x}, expected 0x{:08x} (\"PFC1\")", h.magic, kMagic));
   h.version = get<std::uint16_t>(in, kOffVersion);
   if (h.version != kVersion)
-    throw DecodeError(fmt::format(
-        "protocol version {} received, this build speaks version {}; build all programs of the run from one pfc version",
-        h.version, kVersion));
+    throw DecodeError(
+        fmt::format("protocol version {} received, this build speaks version {}; build all programs of the run from "
+                    "one pfc version",
+                    h.version, kVersion));
   h.header_checksum = get<std::uint64_t>(in, kOffHeaderChecksum);
   const std::uint64_t computed = XXH3_64bits(in, kOffHeaderChecksum);
   if (h.header_checksum != computed)
-    throw DecodeError(fmt::format("corrupted header: checksum 0x{:016x}, computed 0x{:016x}", h.header_checksum, computed));
+    throw DecodeError(
+        fmt::format("corrupted header: checksum 0x{:016x}, computed 0x{:016x}", h.header_checksum, computed));
   const auto kind = get<std::uint16_t>(in, kOffKind);
   if (kind < kMinKind || kind > kMaxKind)
     throw DecodeError(fmt::format("unknown message kind {} (valid: {}..{})", kind, kMinKind, kMaxKind));
@@ -102,12 +103,13 @@ Header decode_header(const std::byte* in, std::size_t size, const DecodeLimits& 
   h.payload_bytes = get<std::uint64_t>(in, kOffPayloadBytes);
   h.payload_checksum = get<std::uint64_t>(in, kOffPayloadChecksum);
   if ((h.flags & kFlagChecksumTrailer) && (h.payload_bytes == 0 || h.payload_checksum != 0))
-    throw DecodeError(fmt::format("a checksum trailer is announced for a message with {} payload bytes and header "
-                                  "payload checksum 0x{:016x} (needs a payload and 0)", h.payload_bytes,
-                                  h.payload_checksum));
+    throw DecodeError(
+        fmt::format("a checksum trailer is announced for a message with {} payload bytes and header "
+                    "payload checksum 0x{:016x} (needs a payload and 0)",
+                    h.payload_bytes, h.payload_checksum));
   if (h.payload_bytes > limits.max_payload_bytes)
-    throw DecodeError(fmt::format("payload of {} bytes exceeds the limit of {} bytes", h.payload_bytes,
-                                  limits.max_payload_bytes));
+    throw DecodeError(
+        fmt::format("payload of {} bytes exceeds the limit of {} bytes", h.payload_bytes, limits.max_payload_bytes));
   // The shape must account for the payload exactly, computed without overflow.
   const std::uint64_t esize = element_size(h.element_type);
   if (esize == 0) {
@@ -141,8 +143,9 @@ std::uint64_t PayloadHasher::digest() const {
 
 void verify_payload_checksum(const Header& h, std::uint64_t computed) {
   if (computed != h.payload_checksum)
-    throw DecodeError(fmt::format("corrupted payload of {} {} message (field {}, sync point {}): checksum 0x{:016x}, computed 0x{:016x}",
-                                  h.payload_bytes, to_string(h.kind), h.field, h.sync_point, h.payload_checksum, computed));
+    throw DecodeError(fmt::format(
+        "corrupted payload of {} {} message (field {}, sync point {}): checksum 0x{:016x}, computed 0x{:016x}",
+        h.payload_bytes, to_string(h.kind), h.field, h.sync_point, h.payload_checksum, computed));
 }
 
 void checksum_in_header(Header& h, const void* payload) {
@@ -168,9 +171,10 @@ void encode_trailer(std::uint64_t payload_checksum, std::byte* out) {
 
 std::uint64_t decode_trailer(const Header& h, const std::byte* in, std::size_t size) {
   if (size != kTrailerSize || get<std::uint32_t>(in, 0) != kTrailerMagic || get<std::uint32_t>(in, 4) != 0)
-    throw DecodeError(fmt::format("the {} message (field {}, sync point {}) announced a checksum trailer after its {} "
-                                  "payload bytes, but the next frame ({} bytes) is not one",
-                                  to_string(h.kind), h.field, h.sync_point, h.payload_bytes, size));
+    throw DecodeError(
+        fmt::format("the {} message (field {}, sync point {}) announced a checksum trailer after its {} "
+                    "payload bytes, but the next frame ({} bytes) is not one",
+                    to_string(h.kind), h.field, h.sync_point, h.payload_bytes, size));
   return get<std::uint64_t>(in, 8);
 }
 
@@ -206,8 +210,9 @@ Message decode_message(const std::byte* data, std::size_t size, const DecodeLimi
   Message m;
   m.header = decode_header(data, size, limits);
   if (m.header.flags & kFlagChecksumTrailer)
-    throw DecodeError("a whole message carries its payload checksum in the header; the checksum trailer flag is for "
-                      "chunked frames");
+    throw DecodeError(
+        "a whole message carries its payload checksum in the header; the checksum trailer flag is for "
+        "chunked frames");
   const std::size_t have = size - kHeaderSize;
   if (have < m.header.payload_bytes)
     throw DecodeError(fmt::format("truncated payload: {} of {} bytes", have, m.header.payload_bytes));

@@ -18,8 +18,7 @@ json parse(const std::string& text, const char* what) {
 
 template <class T>
 T take(const json& j, const char* key, const char* what) {
-  if (!j.is_object() || !j.contains(key))
-    throw DecodeError(std::string(what) + " message lacks the key '" + key + "'");
+  if (!j.is_object() || !j.contains(key)) throw DecodeError(std::string(what) + " message lacks the key '" + key + "'");
   try {
     return j.at(key).get<T>();
   } catch (const json::exception& e) {
@@ -29,9 +28,9 @@ T take(const json& j, const char* key, const char* what) {
 }  // namespace
 
 std::string encode_hello(const Hello& h) {
-  return json{{"name", h.name},         {"role", h.role},         {"protocol_version", h.protocol_version},
-              {"offers", h.offers},     {"needs", h.needs},       {"case_hash", h.case_hash},
-              {"pid", h.pid},           {"host", h.host},         {"data_endpoint", h.data_endpoint}}
+  return json{{"name", h.name},     {"role", h.role},   {"protocol_version", h.protocol_version},
+              {"offers", h.offers}, {"needs", h.needs}, {"case_hash", h.case_hash},
+              {"pid", h.pid},       {"host", h.host},   {"data_endpoint", h.data_endpoint}}
       .dump();
 }
 
@@ -57,10 +56,17 @@ std::string encode_welcome(const Welcome& w) {
   for (const auto& p : w.peers) peers.push_back({{"name", p.name}, {"data_endpoint", p.data_endpoint}});
   for (const auto& i : w.inputs) inputs.push_back({{"field", i.field}, {"from", i.from}, {"lag", i.lag}});
   for (const auto& o : w.outputs) outputs.push_back({{"field", o.field}, {"to", o.to}});
-  return json{{"participant_index", w.participant_index}, {"fields", fields},
-              {"window", w.window}, {"end_time", w.end_time}, {"num_windows", w.num_windows},
-              {"substeps", w.substeps}, {"case_name", w.case_name}, {"peers", peers},
-              {"inputs", inputs}, {"outputs", outputs}, {"trace", w.trace}}
+  return json{{"participant_index", w.participant_index},
+              {"fields", fields},
+              {"window", w.window},
+              {"end_time", w.end_time},
+              {"num_windows", w.num_windows},
+              {"substeps", w.substeps},
+              {"case_name", w.case_name},
+              {"peers", peers},
+              {"inputs", inputs},
+              {"outputs", outputs},
+              {"trace", w.trace}}
       .dump();
 }
 
@@ -77,10 +83,12 @@ Welcome decode_welcome(const std::string& text) {
   w.case_name = take<std::string>(j, "case_name", "welcome");
   if (j.contains("peers"))
     for (const auto& p : take<json>(j, "peers", "welcome"))
-      w.peers.push_back({take<std::string>(p, "name", "welcome peer"), take<std::string>(p, "data_endpoint", "welcome peer")});
+      w.peers.push_back(
+          {take<std::string>(p, "name", "welcome peer"), take<std::string>(p, "data_endpoint", "welcome peer")});
   if (j.contains("inputs"))
     for (const auto& i : take<json>(j, "inputs", "welcome"))
-      w.inputs.push_back({take<std::uint32_t>(i, "field", "welcome input"), take<std::uint16_t>(i, "from", "welcome input"),
+      w.inputs.push_back({take<std::uint32_t>(i, "field", "welcome input"),
+                          take<std::uint16_t>(i, "from", "welcome input"),
                           take<std::uint64_t>(i, "lag", "welcome input")});
   if (j.contains("outputs"))
     for (const auto& o : take<json>(j, "outputs", "welcome"))

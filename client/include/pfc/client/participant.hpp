@@ -29,10 +29,10 @@
 #include <chrono>
 #include <cstdint>
 #include <map>
-#include <utility>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pfc/core/user_error.hpp"
@@ -62,10 +62,10 @@ class MalformedMessage : public std::runtime_error {
 };
 
 struct Window {
-  std::uint64_t index = 0;   // sync point
-  double time = 0;           // window start [s]
-  double length = 0;         // [s]
-  int substeps = 1;          // the participant's own steps in it
+  std::uint64_t index = 0;  // sync point
+  double time = 0;          // window start [s]
+  double length = 0;        // [s]
+  int substeps = 1;         // the participant's own steps in it
 };
 
 struct FieldView {
@@ -76,10 +76,10 @@ struct FieldView {
 };
 
 struct ConnectOptions {
-  std::string participant;   // PFC_PARTICIPANT
-  std::string transport;     // PFC_TRANSPORT (default zmq)
-  std::string endpoint;      // PFC_ENDPOINT
-  std::string case_file;     // PFC_CASE: its hash is compared with the coupler's
+  std::string participant;                   // PFC_PARTICIPANT
+  std::string transport;                     // PFC_TRANSPORT (default zmq)
+  std::string endpoint;                      // PFC_ENDPOINT
+  std::string case_file;                     // PFC_CASE: its hash is compared with the coupler's
   std::chrono::milliseconds timeout{30000};  // PFC_TIMEOUT [s]: how long a message may take to arrive once announced
   static ConnectOptions from_environment();
 };
@@ -132,12 +132,12 @@ class Participant {
   std::byte* place(const protocol::Header& header);  // the transport's PayloadSink
   // transport_->receive: a malformed message is reported and becomes MalformedMessage.
   bool receive(std::chrono::milliseconds timeout, protocol::Header& header, bool connecting);
-  void receive_one();                                // waits for and handles one message
-  void handle(const protocol::Header& header);       // a message from the coupler or a peer
+  void receive_one();                                 // waits for and handles one message
+  void handle(const protocol::Header& header);        // a message from the coupler or a peer
   bool released_by_data(std::uint64_t window) const;  // false: that step waits for the coupler's advance
-  bool ready(std::uint64_t window) const;            // has what its step in `window` needs
-  void send_pending_ack();  // the batch, in window order
-  void start(std::uint64_t window);                  // makes that step's inputs readable
+  bool ready(std::uint64_t window) const;             // has what its step in `window` needs
+  void send_pending_ack();                            // the batch, in window order
+  void start(std::uint64_t window);                   // makes that step's inputs readable
   void wait_for_bye();
 
   ConnectOptions options_;
@@ -150,13 +150,13 @@ class Participant {
   std::map<std::pair<std::uint32_t, std::uint64_t>, Slot> arrivals_;
   std::map<std::uint32_t, Slot> inbox_;  // what read() gives in the current window
   std::vector<std::vector<std::byte>> spare_buffers_;
-  std::vector<std::byte> control_;       // payload of the coupler's message under way
-  protocol::Header control_header_;      // the coupler's last message
-  std::int64_t advanced_ = -1;           // last window the coupler sent an advance for
+  std::vector<std::byte> control_;   // payload of the coupler's message under way
+  protocol::Header control_header_;  // the coupler's last message
+  std::int64_t advanced_ = -1;       // last window the coupler sent an advance for
   bool got_bye_ = false;
-  protocol::EndReport end_report_;       // the payload of this participant's bye
-  std::uint64_t next_index_ = 0;         // the window of this participant's next step
-  std::vector<std::int64_t> written_;    // payload bytes written in this window, by field id (-1: not written)
+  protocol::EndReport end_report_;     // the payload of this participant's bye
+  std::uint64_t next_index_ = 0;       // the window of this participant's next step
+  std::vector<std::int64_t> written_;  // payload bytes written in this window, by field id (-1: not written)
   // Acks of finished windows not sent yet (they go in batches, rate-limited).
   struct PendingAck {
     std::uint64_t window = 0;

@@ -28,9 +28,9 @@ struct TransportSettings;
 }
 
 struct TransportConfig {
-  std::string type = "zmq";         // transport registry name (pfc/transport/transport_registry.hpp)
-  double timeout = 30;              // [s] longest silence of a connected participant
-  double connect_timeout = 60;      // [s] longest wait for every participant to say hello
+  std::string type = "zmq";     // transport registry name (pfc/transport/transport_registry.hpp)
+  double timeout = 30;          // [s] longest silence of a connected participant
+  double connect_timeout = 60;  // [s] longest wait for every participant to say hello
   // The selected transport's own keys, read and checked by it
   // (pfc/transport/transport_section.hpp); null: its defaults.
   std::shared_ptr<const transport::TransportSettings> settings;
@@ -43,23 +43,23 @@ struct SchemeConfig {
 
 struct TraceConfig {
   bool enabled = false;
-  std::string file;                  // absolute path; default <case dir>/trace.h5
+  std::string file;  // absolute path; default <case dir>/trace.h5
 };
 
 struct FieldConfig {
   std::string name;
-  std::uint32_t id = 0;              // index in CaseConfig::fields, carried in message headers
-  std::string producer;              // the one participant that offers it
+  std::uint32_t id = 0;                // index in CaseConfig::fields, carried in message headers
+  std::string producer;                // the one participant that offers it
   std::vector<std::string> consumers;  // participants that need it
 };
 
 struct CaseConfig {
-  std::string path;          // absolute path of the case file
-  std::string directory;     // its folder
-  std::string hash;          // 16 hex digits, XXH3-64 of the file's bytes
-  std::string name;          // case name (default: folder name)
-  double window = 0;         // coupling window length [s]
-  double end_time = 0;       // [s]
+  std::string path;              // absolute path of the case file
+  std::string directory;         // its folder
+  std::string hash;              // 16 hex digits, XXH3-64 of the file's bytes
+  std::string name;              // case name (default: folder name)
+  double window = 0;             // coupling window length [s]
+  double end_time = 0;           // [s]
   std::int64_t num_windows = 0;  // end_time / window, an integer (checked)
   TransportConfig transport;
   SchemeConfig scheme;
@@ -75,8 +75,7 @@ struct CaseConfig {
 // Reads and validates a case file. Throws pfc::UserError listing every problem.
 // `vars` are extra ${name} substitutions (for example pfc_bin) in executable, args
 // and paths; environment variables are substituted too.
-CaseConfig load_case(const std::string& path,
-                     const std::vector<std::pair<std::string, std::string>>& vars = {});
+CaseConfig load_case(const std::string& path, const std::vector<std::pair<std::string, std::string>>& vars = {});
 
 // XXH3-64 of a file's bytes as 16 hex digits; the handshake compares it.
 std::string hash_file(const std::string& path);

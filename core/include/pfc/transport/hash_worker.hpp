@@ -36,7 +36,7 @@ class HashWorker {
 
   std::shared_ptr<Job> start();
   void add(const std::shared_ptr<Job>& job, const void* data, std::size_t bytes);
-  std::uint64_t digest(const std::shared_ptr<Job>& job);  // blocks until the job's chunks are hashed
+  std::uint64_t digest(const std::shared_ptr<Job>& job);                // blocks until the job's chunks are hashed
   void abandon(const std::shared_ptr<Job>& job) { (void)digest(job); }  // a message given up: wait, drop
 
  private:

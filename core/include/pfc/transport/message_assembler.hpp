@@ -56,8 +56,8 @@ class MessageAssembler {
     std::uint64_t offset = 0;
     std::unique_ptr<protocol::PayloadHasher> hasher;  // small payloads: hashed in place
     std::shared_ptr<HashWorker::Job> background;      // large payloads: hashed on worker_
-    std::vector<std::byte> head;  // the header frame, or the trailer (checked in arrived())
-    std::vector<Frame> frames;    // keeping_frames(): the payload's frames so far
+    std::vector<std::byte> head;                      // the header frame, or the trailer (checked in arrived())
+    std::vector<Frame> frames;                        // keeping_frames(): the payload's frames so far
   };
   // The header of a message's first frame (`bytes` at `data`), checked.
   protocol::Header first_header(std::size_t source, const std::byte* data, std::size_t bytes) const;

@@ -27,7 +27,7 @@ using Milliseconds = std::chrono::milliseconds;
 // comes before its participant knows its own index.
 struct HubMessage {
   protocol::Header header;
-  std::vector<Frame> payload;  // header.payload_bytes in all, in order
+  std::vector<Frame> payload;                    // header.payload_bytes in all, in order
   std::vector<std::byte> payload_bytes() const;  // in one piece (small control payloads)
 };
 

@@ -13,8 +13,8 @@
 namespace pfc::transport {
 
 struct WaitPolicy {
-  std::chrono::microseconds spin{50};     // busy polling after the last progress
-  std::chrono::microseconds yield{5000};  // then sched_yield until this long after it
+  std::chrono::microseconds spin{50};        // busy polling after the last progress
+  std::chrono::microseconds yield{5000};     // then sched_yield until this long after it
   std::chrono::microseconds first_pause{5};  // then sleeps, doubling from this up to max_pause
   std::chrono::microseconds max_pause{1000};
 };

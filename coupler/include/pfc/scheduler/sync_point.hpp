@@ -13,8 +13,8 @@ namespace pfc::scheduler {
 
 struct Delivery {
   std::uint32_t field = 0;
-  int from = -1;                 // producer (participant index)
-  std::vector<int> to;           // consumers
+  int from = -1;        // producer (participant index)
+  std::vector<int> to;  // consumers
 };
 
 struct Received {
@@ -23,15 +23,15 @@ struct Received {
 };
 
 struct Step {
-  int participant = -1;          // advances this window
-  std::vector<Received> inputs;  // fields it needs, with the window they come from
-  std::vector<Delivery> outputs; // fields it must send before its ack
+  int participant = -1;           // advances this window
+  std::vector<Received> inputs;   // fields it needs, with the window they come from
+  std::vector<Delivery> outputs;  // fields it must send before its ack
 };
 
 struct SyncPoint {
-  std::uint64_t index = 0;       // window number, from 0
-  double time = 0;               // window start [s]
-  std::vector<Step> steps;       // in execution order; steps of one group run in parallel (later schemes)
+  std::uint64_t index = 0;  // window number, from 0
+  double time = 0;          // window start [s]
+  std::vector<Step> steps;  // in execution order; steps of one group run in parallel (later schemes)
 };
 
 // Human-readable schedule of the first windows (pfc check --dry-run).

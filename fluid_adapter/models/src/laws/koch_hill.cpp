@@ -46,10 +46,9 @@ double koch_hill_f(double phi, double re) {
     return re <= re_t1 ? 1.0 + 3.0 / 8.0 * re : f2 + f3 * re;
   }
   const double f0 =
-      phi < 0.4
-          ? (1.0 - w) * (common + 17.14 * phi) / (1.0 + 0.681 * phi - 8.48 * phi * phi + 8.16 * phi * phi * phi) +
-                w * dense
-          : dense;
+      phi < 0.4 ? (1.0 - w) * (common + 17.14 * phi) / (1.0 + 0.681 * phi - 8.48 * phi * phi + 8.16 * phi * phi * phi) +
+                      w * dense
+                : dense;
   const double f1 = phi <= 0.1 ? std::sqrt(2.0 / phi) / 40.0 : 0.11 + 0.00051 * std::exp(11.6 * phi);
   // The discriminant is positive for 0.01 < phi < 0.99 (smallest 0.0138, near
   // phi = 0.011; checked numerically); clamped at 0 so that round-off can never give NaN.

@@ -54,8 +54,7 @@ void verify_payload_checksum(const Header& header, std::uint64_t computed);
 // the given shape; payload_checksum 0 (describe_shape: the transport computes
 // it, ClientTransport::send_data) or the payload's XXH3-64 (describe_payload).
 void describe_shape(Header& header, ElementType type, const std::vector<std::uint64_t>& shape);
-void describe_payload(Header& header, ElementType type, const std::vector<std::uint64_t>& shape,
-                      const void* data);
+void describe_payload(Header& header, ElementType type, const std::vector<std::uint64_t>& shape, const void* data);
 
 // Where a sender puts the payload checksum: in the header (a payload in the
 // header's frame; clears the trailer flag), or in a trailer after the chunks

@@ -110,9 +110,8 @@ constexpr FieldSpec spec_of() {
 
 // Every field of protocols/fields.md, in its order. A new field goes here and there.
 inline constexpr FieldSpec kAll[] = {
-    spec_of<ParticleState>(),  spec_of<ParticleForces>(), spec_of<ParticleDragImplicit>(),
-    spec_of<ParticleRemovals>(), spec_of<BodyKinematics>(), spec_of<BodyTraction>(),
-    spec_of<ContactForces>(),
+    spec_of<ParticleState>(),  spec_of<ParticleForces>(), spec_of<ParticleDragImplicit>(), spec_of<ParticleRemovals>(),
+    spec_of<BodyKinematics>(), spec_of<BodyTraction>(),   spec_of<ContactForces>(),
 };
 
 // The field called `name`, or nullptr (a case may couple fields of its own).

@@ -10,15 +10,15 @@
 namespace pfc::protocol {
 
 struct Hello {
-  std::string name;                // participant name as in the case file
-  std::string role;                // fluid | dem | body
+  std::string name;  // participant name as in the case file
+  std::string role;  // fluid | dem | body
   std::uint16_t protocol_version = 0;
   std::vector<std::string> offers;  // fields it will write
   std::vector<std::string> needs;   // fields it will read
-  std::string case_hash;           // hash of the case file it was started with
+  std::string case_hash;            // hash of the case file it was started with
   std::int64_t pid = 0;
   std::string host;
-  std::string data_endpoint;       // where its peers send it data ("" for MPI: ranks are known)
+  std::string data_endpoint;  // where its peers send it data ("" for MPI: ranks are known)
 };
 
 struct FieldId {
@@ -45,11 +45,11 @@ struct Peer {
 
 struct Welcome {
   std::uint16_t participant_index = 0;
-  std::vector<FieldId> fields;      // every field of the case, with its id
-  double window = 0;                // [s]
-  double end_time = 0;              // [s]
+  std::vector<FieldId> fields;  // every field of the case, with its id
+  double window = 0;            // [s]
+  double end_time = 0;          // [s]
   std::uint64_t num_windows = 0;
-  int substeps = 1;                 // the participant's own steps per window
+  int substeps = 1;  // the participant's own steps per window
   std::string case_name;
   // Direct data paths (docs/architecture.md): every participant by index, what
   // this one receives and sends in each window, and whether the coupler traces.
@@ -60,7 +60,7 @@ struct Welcome {
 };
 
 std::string encode_hello(const Hello& hello);
-Hello decode_hello(const std::string& json);    // throws DecodeError naming the bad key
+Hello decode_hello(const std::string& json);  // throws DecodeError naming the bad key
 std::string encode_welcome(const Welcome& welcome);
 Welcome decode_welcome(const std::string& json);
 

@@ -12,9 +12,9 @@ namespace pfc::protocol {
 
 inline constexpr std::uint32_t kMagic = 0x31434650;  // bytes "PFC1" on the wire
 inline constexpr std::uint16_t kVersion = 2;
-inline constexpr std::size_t kHeaderSize = 96;       // bytes on the wire
-inline constexpr int kMaxRank = 4;                   // array dimensions a message may carry
-inline constexpr std::uint16_t kCoupler = 0xFFFF;    // sender/receiver id of the coupler
+inline constexpr std::size_t kHeaderSize = 96;     // bytes on the wire
+inline constexpr int kMaxRank = 4;                 // array dimensions a message may carry
+inline constexpr std::uint16_t kCoupler = 0xFFFF;  // sender/receiver id of the coupler
 inline constexpr std::uint32_t kNoField = 0xFFFFFFFF;
 inline constexpr std::uint64_t kNoSyncPoint = 0xFFFFFFFFFFFFFFFFull;
 
@@ -49,28 +49,28 @@ enum class ElementType : std::uint8_t {
 };
 inline constexpr std::uint8_t kMaxElementType = 5;
 
-std::size_t element_size(ElementType t);         // 0 for none
-std::string_view to_string(MessageKind k);       // "data", ...; "unknown" when out of range
-std::string_view to_string(ElementType t);       // "f64", ...
+std::size_t element_size(ElementType t);    // 0 for none
+std::string_view to_string(MessageKind k);  // "data", ...; "unknown" when out of range
+std::string_view to_string(ElementType t);  // "f64", ...
 
 struct Header {
   std::uint32_t magic = kMagic;
   std::uint16_t version = kVersion;
   MessageKind kind = MessageKind::data;
-  std::uint16_t sender = kCoupler;       // participant index in the case file, or kCoupler
+  std::uint16_t sender = kCoupler;  // participant index in the case file, or kCoupler
   std::uint16_t receiver = kCoupler;
-  std::uint32_t field = kNoField;        // field id (index in the case's field table)
+  std::uint32_t field = kNoField;           // field id (index in the case's field table)
   std::uint64_t sync_point = kNoSyncPoint;  // window index
-  double time = 0;                       // simulation time at the window start [s]
+  double time = 0;                          // simulation time at the window start [s]
   ElementType element_type = ElementType::none;
-  std::uint8_t rank = 0;                 // number of used entries in shape
-  std::uint16_t flags = 0;               // kFlag* bits; 0 for a message with its checksum here
+  std::uint8_t rank = 0;                        // number of used entries in shape
+  std::uint16_t flags = 0;                      // kFlag* bits; 0 for a message with its checksum here
   std::array<std::uint64_t, kMaxRank> shape{};  // extents; unused entries 0
-  std::uint64_t payload_bytes = 0;       // = product(shape[0..rank)) * element_size
-  std::uint64_t payload_checksum = 0;    // XXH3-64 of the payload bytes (0 with kFlagChecksumTrailer)
-  std::uint64_t header_checksum = 0;     // XXH3-64 of the 88 header bytes before it
+  std::uint64_t payload_bytes = 0;              // = product(shape[0..rank)) * element_size
+  std::uint64_t payload_checksum = 0;           // XXH3-64 of the payload bytes (0 with kFlagChecksumTrailer)
+  std::uint64_t header_checksum = 0;            // XXH3-64 of the 88 header bytes before it
 
-  std::uint64_t element_count() const;   // product of the used extents (1 for rank 0 with a type)
+  std::uint64_t element_count() const;  // product of the used extents (1 for rank 0 with a type)
 };
 
 }  // namespace pfc::protocol
