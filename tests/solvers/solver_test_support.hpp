@@ -86,6 +86,23 @@ struct Table {
   }
 };
 
+// Edits a copy of the settling_sphere case into two particles of which the
+// fluid removes one: the DEM box reaches 10 mm above the fluid mesh, particle 1
+// settles inside the mesh, particle 2 starts 8 mm above its top;
+// outsideParticles remove sends its tag (particle_removals) and pfc-liggghts
+// --remove-outside deletes it. The run ends at t = 0.01 s.
+inline void make_one_of_two_particles_removed_outside(const fs::path& dir) {
+  edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.01 0 0.06 0 0.01");
+  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005 units box)",
+       "create_atoms 1 single 0.005 0.04 0.005 units box\ncreate_atoms 1 single 0.005 0.058 0.005 units box");
+  edit(dir / "dem/in.liggghts", R"(set\s+atom 1 diameter)", "set atom * diameter");
+  edit(dir / "fluid/constant/couplingProperties", R"(outsideParticles\s+\w+;)", "outsideParticles remove;");
+  edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: 0.01");
+  edit(dir / "case.yaml", R"(offers: \[particle_forces\])", "offers: [particle_forces, particle_removals]");
+  edit(dir / "case.yaml", R"(needs: \[particle_forces\])", "needs: [particle_forces, particle_removals]");
+  edit(dir / "case.yaml", R"(args: \[--script, in.liggghts\])", "args: [--script, in.liggghts, --remove-outside]");
+}
+
 namespace detail {
 inline double parse_number(const std::string& text, const fs::path& file, std::size_t line) {
   std::size_t used = 0;

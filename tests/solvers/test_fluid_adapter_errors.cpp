@@ -68,16 +68,7 @@ TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreReportedAndStopTheRunWhenAske
 // with the others.
 TEST(FluidAdapterErrors, ParticlesOutsideTheMeshAreRemovedWhenAsked) {
   const auto dir = copy_case("settling_sphere", "outside-remove");
-  edit(dir / "dem/in.liggghts", R"(block 0 0.01 0 0.05 0 0.01)", "block 0 0.01 0 0.06 0 0.01");
-  // Particle 1 settles inside the mesh, particle 2 starts 8 mm above its top.
-  edit(dir / "dem/in.liggghts", R"(create_atoms\s+1 single 0.005 0.04 0.005 units box)",
-       "create_atoms 1 single 0.005 0.04 0.005 units box\ncreate_atoms 1 single 0.005 0.058 0.005 units box");
-  edit(dir / "dem/in.liggghts", R"(set\s+atom 1 diameter)", "set atom * diameter");
-  edit(dir / "fluid/constant/couplingProperties", R"(outsideParticles\s+\w+;)", "outsideParticles remove;");
-  edit(dir / "case.yaml", R"(end: [0-9.eE+-]+)", "end: 0.01");
-  edit(dir / "case.yaml", R"(offers: \[particle_forces\])", "offers: [particle_forces, particle_removals]");
-  edit(dir / "case.yaml", R"(needs: \[particle_forces\])", "needs: [particle_forces, particle_removals]");
-  edit(dir / "case.yaml", R"(args: \[--script, in.liggghts\])", "args: [--script, in.liggghts, --remove-outside]");
+  pfc::test::make_one_of_two_particles_removed_outside(dir);
   const auto r = run_pfc(dir / "case.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string dem = pfc::test::read_file(dir / "run/logs/dem.log");
