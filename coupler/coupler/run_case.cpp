@@ -15,6 +15,7 @@
 #include "pfc/coupler/coupler.hpp"
 #include "pfc/coupler/end_reports.hpp"
 #include "pfc/coupler/progress_display.hpp"
+#include "pfc/coupler/scene.hpp"
 #include "pfc/trace/trace_writer.hpp"
 #include "pfc/transport/launch.hpp"
 #include "pfc/transport/transport_registry.hpp"
@@ -53,6 +54,7 @@ void print_summary(const CaseConfig& config, const RunSummary& s) {
   for (const auto& f : config.fields)
     std::printf("     field %-20s %s -> %zu consumer(s): %.1f MB sent\n", f.name.c_str(), f.producer.c_str(),
                 f.consumers.size(), double(s.bytes_per_field[f.id]) / 1e6);
+  std::printf("     %s\n", scene_line(describe_scene(config)).c_str());
   if (config.trace.enabled)
     std::printf("     trace: %s (list it with: pfc trace %s)\n", config.trace.file.c_str(), config.trace.file.c_str());
   std::printf("     logs:  %s/logs/\n", run_directory(config).c_str());
@@ -116,6 +118,7 @@ std::string run_directory(const CaseConfig& config) { return (fs::path(config.di
 
 int run_case(const CaseConfig& config, const RunOptions& options) {
   fs::create_directories(fs::path(run_directory(config)) / "logs");
+  std::printf("pfc: %s\n", scene_line(describe_scene(config)).c_str());
   run_setup(config);
   int warnings = 0;
   const transport::LaunchRequest request{config,
