@@ -75,6 +75,7 @@ add_subdirectory(fluid_adapter/models)
 add_subdirectory(test_participants)
 add_subdirectory(replay)  # pfc-replay: plays one participant of a recorded run from its trace
 add_subdirectory(dem_adapter)  # builds only when LIGGGHTS_FOUND (guard inside)
+add_subdirectory(rigidbody_service)  # pfc-rigidbody: the large body (6-DOF, wall contact)
 if(OpenFOAM_FOUND)
   add_subdirectory(fluid_adapter)
 endif()

@@ -4,7 +4,7 @@ set(PFC_TEST_DEFINITIONS PFC_SOURCE_DIR="${CMAKE_SOURCE_DIR}" PFC_BIN_DIR="${CMA
 # Unit tests: every tests/unit/test_*.cpp goes into one binary.
 file(GLOB PFC_UNIT_TESTS CONFIGURE_DEPENDS unit/test_*.cpp)
 add_executable(pfc_unit_tests ${PFC_UNIT_TESTS})
-target_link_libraries(pfc_unit_tests PRIVATE pfc_coupler pfc_client pfc_particle_fluid GTest::gtest_main GTest::gmock)
+target_link_libraries(pfc_unit_tests PRIVATE pfc_coupler pfc_client pfc_particle_fluid pfc_rigidbody GTest::gtest_main GTest::gmock)
 target_compile_definitions(pfc_unit_tests PRIVATE ${PFC_TEST_DEFINITIONS})
 # Some unit tests start pfc-dummy (and pfcFluidFoam, when built) as real processes.
 add_dependencies(pfc_unit_tests pfc-dummy)
@@ -19,7 +19,7 @@ if(PFC_INTEGRATION_TESTS)
   add_executable(pfc_integration_tests ${PFC_INTEGRATION_TESTS})
   target_link_libraries(pfc_integration_tests PRIVATE pfc_coupler pfc_client GTest::gtest_main)
   target_compile_definitions(pfc_integration_tests PRIVATE ${PFC_TEST_DEFINITIONS})
-  add_dependencies(pfc_integration_tests pfc pfc-dummy)
+  add_dependencies(pfc_integration_tests pfc pfc-dummy pfc-rigidbody)
   gtest_discover_tests(pfc_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
 endif()
 
