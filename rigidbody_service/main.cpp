@@ -20,6 +20,7 @@
 #include "pfc/rigidbody/body_config.hpp"
 #include "pfc/rigidbody/body_simulation.hpp"
 #include "pfc/rigidbody/instability_guard.hpp"
+#include "pfc/rigidbody/received_forces.hpp"
 #include "pfc/rigidbody/trajectory_writer.hpp"
 
 namespace {
@@ -29,29 +30,12 @@ using pfc::protocol::fields::BodyTraction;
 using pfc::protocol::fields::ContactForces;
 using pfc::rigidbody::Wrench;
 
-// The received force and torque of `field` (6 numbers), zero when it is not
-// there (window 0, or a field the case does not give). Non-finite values stop
-// the run before they reach the body.
+// The received force and torque of `field`, zero when it is not there
+// (window 0, or a field the case does not give).
 Wrench received(const pfc::client::Participant& p, const std::vector<std::string>& needs, const char* field) {
-  Wrench w;
-  if (std::find(needs.begin(), needs.end(), field) == needs.end() || !p.has(field)) return w;
+  if (std::find(needs.begin(), needs.end(), field) == needs.end() || !p.has(field)) return {};
   const auto view = p.read(field);
-  const std::uint64_t sync_point = view.header->sync_point;  // the window it was computed in
-  if (view.count() != 6)
-    throw pfc::UserError(
-        fmt::format("sync point {}: field {} has {} values, not 6 (Fx Fy Fz Tx Ty Tz): its producer "
-                    "does not follow protocols/fields.md",
-                    sync_point, field, view.count()));
-  const double* d = view.f64();
-  for (int i = 0; i < 6; ++i)
-    if (!std::isfinite(d[i]))
-      throw pfc::UserError(fmt::format(
-          "sync point {}: field {} holds a non-finite value ({} = {}): the producer's solution diverged; see its "
-          "log for the first bad step",
-          sync_point, field, BodyTraction::columns[i], d[i]));
-  w.force = Eigen::Vector3d(d[0], d[1], d[2]);
-  w.torque = Eigen::Vector3d(d[3], d[4], d[5]);
-  return w;
+  return pfc::rigidbody::wrench_from_field(view.f64(), view.count(), field, view.header->sync_point);
 }
 
 bool received_any(const pfc::client::Participant& p, const std::vector<std::string>& needs) {

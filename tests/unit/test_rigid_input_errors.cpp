@@ -1,7 +1,8 @@
 // pfc-rigidbody's input file (rigidbody_service/include/pfc/rigidbody/body_config.hpp):
 // each bad input is one UserError, before any window, naming the file, the
 // key and the fix. Also: prescribed motion (values and derivatives of the
-// expressions) and the instability guard's messages.
+// expressions), the instability guard's messages and received forces that
+// are not finite.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include "pfc/core/user_error.hpp"
 #include "pfc/rigidbody/body_config.hpp"
 #include "pfc/rigidbody/instability_guard.hpp"
+#include "pfc/rigidbody/received_forces.hpp"
 #include "pfc/rigidbody/stl_mesh.hpp"
 
 namespace {
@@ -204,6 +206,21 @@ TEST(RigidInstabilityGuard, AnAccelerationAboveTheBoundStopsTheRun) {
       }(),
       "sync point 42: the body's acceleration from the received forces is 2000 m/s2, above "
       "guard.max_acceleration = 1000 m/s2");
+}
+
+TEST(RigidReceivedForces, ANonFiniteTractionIsAnErrorNamingFieldColumnAndSyncPoint) {
+  const double good[6] = {1, 2, 3, 4, 5, 6};
+  const Wrench w = wrench_from_field(good, 6, "body_traction", 3);
+  EXPECT_EQ(w.force, Vector3d(1, 2, 3));
+  EXPECT_EQ(w.torque, Vector3d(4, 5, 6));
+  const double bad[6] = {1, 2, 3, 4, std::nan(""), 6};
+  try {
+    wrench_from_field(bad, 6, "body_traction", 17);
+    FAIL() << "a NaN was accepted";
+  } catch (const pfc::UserError& e) {
+    expect_in(e.what(), "sync point 17: field body_traction holds a non-finite value (Ty = nan)");
+  }
+  EXPECT_THROW(wrench_from_field(good, 5, "contact_forces", 0), pfc::UserError);
 }
 
 }  // namespace
