@@ -44,8 +44,11 @@ WallProximity proximity(const ContactShape& shape, const RigidState& s, const Wa
   } else {
     const Vector3d axis = s.q * Vector3d::UnitZ();
     const double along = -n.dot(axis);
-    // The end face that lies toward the wall, then the rim point farthest along -n.
-    const Vector3d end = s.x + (along >= 0 ? 0.5 : -0.5) * shape.length * axis;
+    // The end face that lies toward the wall, then the rim point farthest
+    // along -n; an axis parallel to the wall touches along a whole side line:
+    // its middle, below the centre.
+    const double tilt = std::abs(along) < 1e-9 ? 0.0 : (along > 0 ? 0.5 : -0.5);
+    const Vector3d end = s.x + tilt * shape.length * axis;
     const Vector3d side = -n - along * axis;
     const double side_norm = side.norm();
     p.point = side_norm > 1e-12 ? Vector3d(end + shape.radius * side / side_norm) : end;

@@ -99,6 +99,32 @@ TEST(RigidContact, ACylinderTouchesWithItsLowestRimPoint) {
   s.q = Quaterniond::Identity();
   EXPECT_NEAR(proximity(shape, s, floor).gap, 0.8, 1e-12);
   EXPECT_NEAR((proximity(shape, s, floor).point - Vector3d(0, 0, 0.8)).norm(), 0, 1e-12);
+  // Axis parallel to the floor (a tube lying on it): the point below the centre.
+  s.q = Quaterniond(Eigen::AngleAxisd(kPi / 2, Vector3d::UnitX()));
+  EXPECT_NEAR((proximity(shape, s, floor).point - Vector3d(0, 0, 0.9)).norm(), 0, 1e-12);
+}
+
+TEST(RigidContact, ATubeInPlanarMotionRollsDownASlope) {
+  // A cylinder whose axis is the planar constraint's normal (y), released on
+  // a 20-degree slope with enough friction to roll: a solid cylinder rolls
+  // without slipping with a = g sin(theta) / (1 + 1/2).
+  const double theta = 20.0 * kPi / 180;
+  const std::string yaml =
+      "body: {shape: cylinder, radius: 0.05, length: 0.2, density: 1000, position: [0, 0, 0.05], orientation: "
+      "[0.7071067811865476, 0.7071067811865476, 0, 0]}\n"
+      "gravity: [" +
+      std::to_string(9.81 * std::sin(theta)) + ", 0, " + std::to_string(-9.81 * std::cos(theta)) +
+      "]\n"
+      "constraint: {type: planar, normal: [0, 1, 0]}\n"
+      "walls: [{name: slope, point: [0, 0, 0], normal: [0, 0, 1]}]\n"
+      "contact: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, restitution: 0.5, friction: 0.8}\n";
+  BodySimulation sim(config_from(yaml));
+  for (int k = 0; k < 500; ++k) sim.advance(1e-3, 1, {}, {});
+  const double a = 9.81 * std::sin(theta) / 1.5;
+  EXPECT_NEAR(sim.state().v.x() / (a * 0.5), 1, 0.02);
+  EXPECT_NEAR(sim.state().w.y() * 0.05 / sim.state().v.x(), 1, 0.02) << "rolling without slip";
+  EXPECT_NEAR(sim.state().w.x(), 0, 1e-12);
+  EXPECT_NEAR(sim.state().x.y(), 0, 1e-12);
 }
 
 TEST(RigidContact, RollingResistanceStopsARollingSphere) {

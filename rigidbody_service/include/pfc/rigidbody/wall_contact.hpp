@@ -11,8 +11,9 @@
 //   rolling     a torque mu_r R F_n opposing the rolling angular velocity
 // A wall is rigid and of infinite mass: m* = m, R* = R (the body's radius).
 // Shapes: sphere and cylinder; a cylinder touches a plane at its point
-// farthest along -normal (a rim point, or a point of a flat face when the
-// axis is along the normal: then the face's centre).
+// farthest along -normal: a rim point; the face's centre when the axis is
+// along the normal; the middle of the lowest side line when the axis is
+// parallel to the wall.
 #include <string>
 #include <vector>
 
