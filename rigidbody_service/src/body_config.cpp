@@ -41,6 +41,7 @@ class Reader {
   }
 
   double number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsDefined()) fail(node, key, "missing: give a number");
     if (!node.IsScalar()) fail(node, key, "expected a number");
     try {
       return node.as<double>();
@@ -59,6 +60,7 @@ class Reader {
     return v;
   }
   Eigen::VectorXd numbers(const YAML::Node& node, const std::string& key, int count) const {
+    if (!node.IsDefined()) fail(node, key, fmt::format("missing: give a list of {} numbers", count));
     if (!node.IsSequence() || static_cast<int>(node.size()) != count)
       fail(node, key,
            fmt::format("expected a list of {} numbers, e.g. [{}]", count, count == 4 ? "1, 0, 0, 0" : "0, 0, 0"));
@@ -73,6 +75,7 @@ class Reader {
     return v.normalized();
   }
   std::string text(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsDefined()) fail(node, key, "missing");
     if (!node.IsScalar()) fail(node, key, "expected a text");
     return node.Scalar();
   }

@@ -140,6 +140,9 @@ TEST(RigidInputErrors, UnknownKeys) {
 }
 
 TEST(RigidInputErrors, OtherMistakes) {
+  expect_in(error_of("body: {shape: sphere, density: 1000, position: [0, 0, 1]}\n"), "body.radius: missing");
+  expect_in(error_of(kSphere + "contact: {poisson_ratio: 0.33, restitution: 0.5}\n"),
+            "contact.youngs_modulus: missing");
   expect_in(error_of("body: {shape: cone, radius: 0.1, density: 1000, position: [0, 0, 1]}\n"),
             "'cone' is not a shape");
   expect_in(error_of("body: {shape: sphere, radius: 0.1, density: 1000, mass: 1, position: [0, 0, 1]}\n"),
