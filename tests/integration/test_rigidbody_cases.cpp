@@ -91,4 +91,23 @@ TEST(RigidbodyCases, AnInputErrorStopsTheRunBeforeItsFirstWindow) {
   fs::remove_all(dir);
 }
 
+TEST(RigidbodyCases, StandaloneGivesTheTrajectoryOfTheRunThroughPfc) {
+  const fs::path dir = copy_case("standalone");
+  ASSERT_EQ(pfc_run(dir / "case_oblique.yaml").exit_code, 0);
+  const std::string coupled = read_file(dir / "run" / "trajectory_oblique.csv");
+  const Outcome alone = shell(std::string(PFC_BIN_DIR) + "/pfc-rigidbody --input " +
+                                  (dir / "body_oblique.yaml").string() + " --standalone --end 2.0e-3 --dt 1.0e-4",
+                              dir / "standalone.out");
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  EXPECT_EQ(read_file(dir / "run" / "trajectory_oblique.csv"), coupled);
+  EXPECT_GT(coupled.size(), 1000u);
+  // An input error alone: exit code 2 (pfc/core/exit_codes.hpp) and the message.
+  const Outcome bad = shell(std::string(PFC_BIN_DIR) + "/pfc-rigidbody --input " + (dir / "nothing.yaml").string() +
+                                " --standalone --end 1 --dt 1",
+                            dir / "bad.out");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("nothing.yaml: cannot read the body input file"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
+
 }  // namespace
