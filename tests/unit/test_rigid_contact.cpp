@@ -121,7 +121,9 @@ TEST(RigidContact, ATubeInPlanarMotionRollsDownASlope) {
   BodySimulation sim(config_from(yaml));
   for (int k = 0; k < 500; ++k) sim.advance(1e-3, 1, {}, {});
   const double a = 9.81 * std::sin(theta) / 1.5;
-  EXPECT_NEAR(sim.state().v.x() / (a * 0.5), 1, 0.02);
+  std::printf("tube on a slope: v = %.5f m/s after 0.5 s, rolling without slip gives %.5f\n", sim.state().v.x(),
+              a * 0.5);
+  EXPECT_NEAR(sim.state().v.x() / (a * 0.5), 1, 0.005);
   EXPECT_NEAR(sim.state().w.y() * 0.05 / sim.state().v.x(), 1, 0.02) << "rolling without slip";
   EXPECT_NEAR(sim.state().w.x(), 0, 1e-12);
   EXPECT_NEAR(sim.state().x.y(), 0, 1e-12);
@@ -145,7 +147,8 @@ TEST(RigidContact, RollingResistanceStopsARollingSphere) {
     if (sim.state().v.x() <= 1e-4) stop = sim.time();
   }
   const double expected = 0.05 / (5.0 / 7.0 * 0.02 * 9.81);
-  EXPECT_NEAR(stop / expected, 1, 0.1) << "stopped at " << stop << " s, expected " << expected;
+  std::printf("rolling resistance: stopped after %.4f s, rolling without slip gives %.4f s\n", stop, expected);
+  EXPECT_NEAR(stop / expected, 1, 0.02) << "stopped at " << stop << " s, expected " << expected;
 }
 
 TEST(RigidContact, LubricationFollowsTheLeadingOrderFormula) {
