@@ -194,4 +194,30 @@ TEST(RigidContact, LubricationSlowsTheApproachToAWall) {
   EXPECT_LT(wet.speed, 0.5 * dry.speed);
 }
 
+TEST(RigidContact, ATiltedCylinderBouncesElasticallyAndStartsToTurn) {
+  // Frictionless and elastic (e = 1), gravity off: the rim contact's force
+  // comes from the overlap's potential, so the kinetic energy after the
+  // bounce equals the energy before; the off-centre contact turns the body.
+  const std::string yaml =
+      "body: {shape: cylinder, radius: 0.05, length: 0.2, density: 1000, position: [0, 0, 0.1122], orientation: "
+      "[0.9659258262890683, 0, 0.25881904510252074, 0], velocity: [0, 0, -1]}\n"
+      "walls: [{name: floor, point: [0, 0, 0], normal: [0, 0, 1]}]\n"
+      "contact: {youngs_modulus: 1.0e8, poisson_ratio: 0.3, restitution: 1.0}\n";
+  const BodyConfig c = config_from(yaml);
+  BodySimulation sim(c);
+  auto energy = [&](const RigidState& s) {
+    const Vector3d w_body = s.q.conjugate() * s.w;
+    return 0.5 * c.mass.mass * s.v.squaredNorm() + 0.5 * w_body.dot(c.mass.principal_inertia.cwiseProduct(w_body));
+  };
+  const double before = energy(sim.state());
+  for (int k = 0; k < 100; ++k) sim.advance(1e-3, 1, {}, {});
+  const double after = energy(sim.state());
+  std::printf("tilted cylinder: kinetic energy after/before %.6f, spin %.3f rad/s, v_z %.4f m/s\n", after / before,
+              sim.state().w.y(), sim.state().v.z());
+  EXPECT_GT(sim.row().gap, 0);
+  EXPECT_GT(sim.state().v.z(), 0);
+  EXPECT_GT(std::abs(sim.state().w.y()), 1.0);
+  EXPECT_NEAR(after / before, 1, 1e-3);
+}
+
 }  // namespace
