@@ -1,6 +1,7 @@
 // Momentum, model A (paper eq. 2) per unit fluid density, U interstitial:
 //   d(eps U)/dt + div(phi U) = -eps grad p + div(eps nu grad U) + eps g - (Ksl U - KslUp)
-// The particle drag is implicit in U (Ksl), which keeps dense beds stable.
+// The particle drag is implicit in U (Ksl), which keeps dense beds stable. On a
+// moving mesh phi is the flux relative to the faces' motion (pEqn.H).
 fvVectorMatrix UEqn
 (
     fvm::ddt(voidfraction, U) + fvm::div(phi, U)

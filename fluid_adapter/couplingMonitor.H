@@ -1,13 +1,16 @@
 #pragma once
 // Per-window monitors of the fluid adapter, as CSV for plots and checks:
 // postProcessing/pfc/monitors.csv (time, particles, outside, volumes, pressure
-// drop, drag sums, Newton's-third-law error, pressure residual, timings).
+// drop, drag sums, Newton's-third-law error, pressure residual, timings,
+// continuity error, mesh quality, the body's pose, gap and traction).
 // The columns are read by name (tests, check scripts, benchmarks): new ones go at
 // the end.
 #include <chrono>
 #include <cstdio>
 #include <string>
 
+#include "bodyCoupling.H"
+#include "meshQuality.H"
 #include "particleCoupling.H"
 
 namespace pfc::fluid {
@@ -21,6 +24,7 @@ struct WindowTimings {
   double seconds_coupling_models = 0;  // particle location, void fraction, drag, forces, checks, pressure drop
   double seconds_client_wait = 0;      // in the next_window() that started this window (the others at work + exchange)
   double seconds_client_send = 0;      // write(), heartbeat(), finish_window()
+  double seconds_body = 0;             // mesh motion, mesh quality, body traction
   std::chrono::steady_clock::time_point started, finished;  // next_window() returned / finish_window() returned
 };
 
@@ -29,7 +33,8 @@ class CouplingMonitor {
   explicit CouplingMonitor(const std::string& path);
   ~CouplingMonitor();
   void write(double time, unsigned long window, const CouplingReport& r, double pressure_drop,
-             double pressure_residual, double seconds_fluid, const WindowTimings& timings);
+             double pressure_residual, double seconds_fluid, const WindowTimings& timings, double continuity_error,
+             const MeshQualityReport& mesh_quality, const BodyReport& body);
 
  private:
   std::FILE* file_ = nullptr;

@@ -1,5 +1,7 @@
-// Pressure, model A: continuity d(eps)/dt + div(q) = 0 for the superficial face
-// flux q = K_f (drive_f . S_f - snGrad(p) |S_f|), K = eps^2 rAU, drive = H/eps + g,
+// Pressure, model A: continuity d(eps)/dt + div(q - eps_f meshPhi) = 0 for the
+// superficial face flux q = K_f (drive_f . S_f - snGrad(p) |S_f|), K = eps^2 rAU,
+// drive = H/eps + g (q is the absolute flux; on a moving mesh the continuity
+// holds for its part relative to the faces' motion, meshPhi = swept volume/dt),
 // with the face values of two half cells in series (seriesFaceInterpolation.H),
 // so that the pressure drop across the edge of a packed bed is not lost and the
 // cell velocity (which the drag uses) stays equal to the flux there.
@@ -11,10 +13,12 @@ const surfaceScalarField Kf(seriesConductance(K));
 
 // The flux without the pressure, plus the transient Rhie-Chow term (ddtCorr),
 // without which the velocity oscillates cell to cell when the inflow changes.
+// On a moving mesh it compares face velocities (Uf), since last step's fluxes
+// crossed faces of another size.
 surfaceScalarField qHbyA
 (
     "qHbyA",
-    Kf*(seriesDriveFlux(H/voidfraction + g) + fvc::ddtCorr(U, phiI))
+    Kf*(seriesDriveFlux(H/voidfraction + g) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
 );
 
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity
@@ -82,11 +86,16 @@ if (p.needReference())
 
 while (pimple.correctNonOrthogonal())
 {
+    volScalarField continuitySource(fvc::ddt(voidfraction) + fvc::div(qHbyA));
+    if (mesh.moving())
+    {
+        continuitySource -= fvc::div(voidfractionf*mesh.phi());
+    }
     fvScalarMatrix pEqn
     (
         fvm::laplacian(Kf, p)
      ==
-        fvc::ddt(voidfraction) + fvc::div(qHbyA)
+        continuitySource
     );
     pEqn.setReference(pRefCell, pRefValue);
     pressureResidual = pEqn.solve().initialResidual();
@@ -105,5 +114,19 @@ while (pimple.correctNonOrthogonal())
         gradp.correctBoundaryConditions();
         U = HbyA + rAU*voidfraction*(g - gradp);
         U.correctBoundaryConditions();
+        if (Uf.valid())
+        {
+            // The face velocity: interpolated, with its normal part from the flux.
+            surfaceVectorField& UfNow = Uf.ref();
+            UfNow = fvc::interpolate(U);
+            const surfaceVectorField normal(mesh.Sf()/mesh.magSf());
+            UfNow += normal*(phiI/mesh.magSf() - (normal & UfNow));
+        }
+        if (mesh.moving())
+        {
+            // Relative to the mesh motion, as the momentum equation convects with
+            // it and the continuity error is measured with it.
+            phi -= voidfractionf*mesh.phi();
+        }
     }
 }

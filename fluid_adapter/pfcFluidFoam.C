@@ -6,13 +6,16 @@ solves the volume-averaged incompressible Navier-Stokes equations of model A
 couples to the DEM through the pfc coupler (the fields: protocols/fields.md,
 in code pfc/protocol/fields.hpp):
   receives  particle_state  [N, 9]  (tag, x, v, radius, density)
+            body_kinematics [13] (pose and velocity of a moving body)
   sends     particle_forces [N, 3]  (drag + pressure gradient, or pressure
             gradient only with particle_drag_implicit [N, 4] = Ksl, uf)
             particle_removals [M] (tags of particles outside the mesh, with
             outsideParticles remove)
+            body_traction [6] (force and torque of the fluid on the body)
 Configuration: constant/couplingProperties (dragLaw, voidFractionModel,
 solidFractionMax, coupling explicit|implicit, outsideParticles warn|ignore|remove|stop,
-pressureDropPatches).
+pressureDropPatches, particles, body, meshQuality); a moving body's mesh moves
+with the motion solver pfcBodyStretch (constant/dynamicMeshDict).
 Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic), Ksl.
 \*---------------------------------------------------------------------------*/
 
@@ -22,6 +25,7 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include <fmt/format.h>
 
 #include "fvCFD.H"
+#include "dynamicFvMesh.H"
 #include "pimpleControl.H"
 #include "constrainHbyA.H"
 #include "constrainPressure.H"
@@ -30,7 +34,9 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "fixedValueFvPatchFields.H"
 #include "zeroGradientFvPatchFields.H"
 
+#include "bodyCoupling.H"
 #include "couplingMonitor.H"
+#include "meshQuality.H"
 #include "explicitDragLimit.H"
 #include "particleCoupling.H"
 #include "pfc/client/participant.hpp"
@@ -41,6 +47,8 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 namespace
 {
 
+using pfc::protocol::fields::BodyKinematics;
+using pfc::protocol::fields::BodyTraction;
 using pfc::protocol::fields::ParticleDragImplicit;
 using pfc::protocol::fields::ParticleForces;
 using pfc::protocol::fields::ParticleRemovals;
@@ -111,7 +119,7 @@ int main(int argc, char *argv[])
     );
     #include "setRootCase.H"
     #include "createTime.H"
-    #include "createMesh.H"
+    #include "createDynamicFvMesh.H"
     #include "createControl.H"
     #include "createFields.H"
 
@@ -138,13 +146,39 @@ int main(int argc, char *argv[])
         const Foam::wordList dropPatches =
             couplingProperties.getOrDefault<Foam::wordList>("pressureDropPatches", Foam::wordList());
 
-        std::vector<std::string> offers{ParticleForces::name};
-        if (implicitDrag) offers.push_back(ParticleDragImplicit::name);
-        if (removeOutside) offers.push_back(ParticleRemovals::name);
-        participant = std::make_unique<pfc::client::Participant>
-        (
-            "fluid", offers, std::vector<std::string>{ParticleState::name}
-        );
+        pfc::fluid::BodyCoupling body(mesh, couplingProperties, rhoFluid.value());
+        body.check_velocity_condition(U);
+        // Particles (a DEM) by default; a body case couples none unless it says
+        // particles true (the body among particles).
+        const bool withParticles = couplingProperties.getOrDefault<bool>("particles", !body.present());
+        pfc::fluid::MeshQuality meshQuality(couplingProperties);
+        meshQuality.measure(mesh);
+        meshQuality.check(0, runTime.value());
+
+        // The face velocity of a moving mesh, for the transient Rhie-Chow term
+        // (pEqn.H): face fluxes do not carry over to moved faces, velocities do.
+        autoPtr<surfaceVectorField> Uf;
+        if (body.moving())
+        {
+            Uf.reset(new surfaceVectorField
+            (
+                IOobject("Uf", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::NO_WRITE),
+                fvc::interpolate(U)
+            ));
+            Uf->oldTime();
+        }
+
+        std::vector<std::string> offers, needs;
+        if (withParticles)
+        {
+            offers.push_back(ParticleForces::name);
+            needs.push_back(ParticleState::name);
+        }
+        if (withParticles && implicitDrag) offers.push_back(ParticleDragImplicit::name);
+        if (withParticles && removeOutside) offers.push_back(ParticleRemovals::name);
+        if (body.present()) offers.push_back(BodyTraction::name);
+        if (body.moving()) needs.push_back(BodyKinematics::name);
+        participant = std::make_unique<pfc::client::Participant>("fluid", offers, needs);
         const auto& welcome = participant->welcome();
         const double dt = welcome.window/welcome.substeps;
         if (std::abs(runTime.deltaTValue() - dt) > 1e-9*dt)
@@ -163,6 +197,9 @@ int main(int argc, char *argv[])
         std::vector<double> forces, implicitColumns;
         pfc::client::Window w;
         scalar pressureResidual = 0;
+        // sum over cells of |ddt(eps) + div(phi relative to the mesh)| V / total V, times dt
+        // (OpenFOAM's continuityErrs): largest over the window's steps.
+        scalar continuityError = 0;
 
         // Where each window's wall time goes (monitors.csv, WindowTimings):
         // steady_clock readings around OpenFOAM, our coupling models and the
@@ -182,8 +219,14 @@ int main(int argc, char *argv[])
 
             pfc::fluid::CouplingReport report;
             auto t0 = Clock::now();
+            body.begin_window();
+            if (body.moving() && participant->has(BodyKinematics::name))
+            {
+                const auto kinematics = participant->read(BodyKinematics::name);
+                body.set_target(kinematics.f64(), kinematics.count(), w.index);
+            }
             // Particles of this window (none before the DEM's first answer).
-            if (participant->has(ParticleState::name))
+            if (withParticles && participant->has(ParticleState::name))
             {
                 const auto state = participant->read(ParticleState::name);
                 const std::size_t n = state.header->rank == 2 ? state.header->shape[0] : 0;
@@ -201,11 +244,24 @@ int main(int argc, char *argv[])
             timings.seconds_coupling_models += secondsSince(t0);
 
             const auto fluidStarted = Clock::now();
+            continuityError = 0;
             for (int s = 0; s < w.substeps; ++s)
             {
                 t0 = Clock::now();
                 ++runTime;
                 timings.seconds_openfoam += secondsSince(t0);
+                if (body.present())
+                {
+                    t0 = Clock::now();
+                    // The mesh to this step's pose, checked before the fluid is solved on it.
+                    body.move(s, w.substeps, runTime.deltaTValue(), U);
+                    if (body.moving())
+                    {
+                        meshQuality.measure(mesh);
+                        meshQuality.check(w.index, runTime.value());
+                    }
+                    timings.seconds_body += secondsSince(t0);
+                }
                 t0 = Clock::now();
                 if (s == 0)
                 {
@@ -223,6 +279,15 @@ int main(int argc, char *argv[])
                     {
                         #include "pEqn.H"
                     }
+                }
+                {
+                    // phi is relative to the mesh motion here (pEqn.H).
+                    const volScalarField contErr(fvc::ddt(voidfraction) + fvc::div(phi));
+                    continuityError = max
+                    (
+                        continuityError,
+                        runTime.deltaTValue()*gSum(mag(contErr.primitiveField())*mesh.V().field())/gSum(mesh.V().field())
+                    );
                 }
                 runTime.write();
                 timings.seconds_openfoam += secondsSince(t0);
@@ -261,13 +326,27 @@ int main(int argc, char *argv[])
                 drop = rhoFluid.value()*(patchMean(p, dropPatches[0]) - patchMean(p, dropPatches[1]));
             timings.seconds_coupling_models += secondsSince(t0);
 
+            if (body.present())
+            {
+                t0 = Clock::now();
+                body.compute_traction(w.index, runTime.value());
+                timings.seconds_body += secondsSince(t0);
+            }
+
             t0 = Clock::now();
-            participant->write(ParticleForces::name, pfc::protocol::ElementType::f64,
-                               {ps.size(), ParticleForces::width}, forces.data());
-            if (implicitDrag)
+            if (body.present())
+            {
+                const std::vector<double> traction = body.traction_row();
+                participant->write(BodyTraction::name, pfc::protocol::ElementType::f64, {BodyTraction::width},
+                                   traction.data());
+            }
+            if (withParticles)
+                participant->write(ParticleForces::name, pfc::protocol::ElementType::f64,
+                                   {ps.size(), ParticleForces::width}, forces.data());
+            if (withParticles && implicitDrag)
                 participant->write(ParticleDragImplicit::name, pfc::protocol::ElementType::f64,
                                    {ps.size(), ParticleDragImplicit::width}, implicitColumns.data());
-            if (removeOutside)
+            if (withParticles && removeOutside)
             {
                 const std::vector<double> gone = coupling.outside_tags();
                 participant->write(ParticleRemovals::name, pfc::protocol::ElementType::f64, {gone.size()},
@@ -277,7 +356,8 @@ int main(int argc, char *argv[])
             timings.finished = Clock::now();
             timings.seconds_client_send += std::chrono::duration<double>(timings.finished - t0).count();
             // After the ack, so that writing the monitors overlaps the next participant's work.
-            monitor.write(runTime.value(), w.index, report, drop, pressureResidual, secondsFluid, timings);
+            monitor.write(runTime.value(), w.index, report, drop, pressureResidual, secondsFluid, timings,
+                          continuityError, meshQuality.report(), body.report());
         }
         runTime.writeNow();
         Info<< "End\n" << endl;

@@ -1,0 +1,118 @@
+/*---------------------------------------------------------------------------*\
+pfcBodyStretch: the motion solver of a mesh that carries one rigid body
+(constant/dynamicMeshDict: dynamicFvMesh dynamicMotionSolverFvMesh;
+motionSolver pfcBodyStretch;). See docs/moving-body-mesh.md.
+
+Every mesh point moves by a separable piecewise-linear map of its reference
+position X (points0): in each coordinate direction i, with the domain's
+reference bounding box [lo, hi] and the body patch's reference bounding box
+[a, b], and the body's displacement d_i,
+    X in [lo, a]:  x = X + d_i (X - lo)/(a - lo)
+    X in [a, b]:   x = X + d_i                    (moves rigidly with the body)
+    X in [b, hi]:  x = X + d_i (hi - X)/(hi - b)
+The map is monotone in each direction as long as the displaced body box stays
+strictly inside the domain box, so no cell inverts: the cells between the body
+and a wall squeeze (or stretch) uniformly, down to any gap. Points on a domain
+face keep their normal coordinate, so the walls do not move. A direction in
+which the body box touches the domain box (a symmetry plane through the body,
+or the empty direction of a 2D mesh) cannot move: its displacement must be 0.
+
+The displacement comes from the application (setDisplacement); rotation is
+not done by the mesh (docs/moving-body-mesh.md says why and what that means).
+\*---------------------------------------------------------------------------*/
+
+#ifndef pfcBodyStretch_H
+#define pfcBodyStretch_H
+
+#include "points0MotionSolver.H"
+#include "boundBox.H"
+#include "FixedList.H"
+
+namespace Foam
+{
+
+class fvMesh;
+
+class pfcBodyStretch
+:
+    public points0MotionSolver
+{
+    // The body patch, -1 until attach()
+    label patchID_;
+
+    // Reference bounding boxes (of points0): the whole mesh and the body patch
+    boundBox domain_;
+    boundBox body_;
+
+    // Per direction: the body box reaches the domain box's low/high face
+    FixedList<bool, 3> touchesLow_;
+    FixedList<bool, 3> touchesHigh_;
+
+    // The body's current displacement from its reference position [m]
+    vector displacement_;
+
+    // Relative tolerance on the domain size for "touches" and for d = 0
+    static constexpr scalar relativeTolerance_ = 1e-9;
+
+public:
+
+    TypeName("pfcBodyStretch");
+
+    pfcBodyStretch(const polyMesh& mesh, const IOdictionary& dict);
+
+    virtual ~pfcBodyStretch() = default;
+
+    //- The motion solver of this mesh when it is a pfcBodyStretch, else null
+    static pfcBodyStretch* of(fvMesh& mesh);
+
+    //- Takes the body's reference box from the reference points of this patch
+    void attach(const label patchID);
+
+    bool attached() const
+    {
+        return patchID_ >= 0;
+    }
+
+    const boundBox& referenceDomain() const
+    {
+        return domain_;
+    }
+
+    const boundBox& referenceBody() const
+    {
+        return body_;
+    }
+
+    //- Can the body move along direction i (its box touches neither face)?
+    bool movable(const direction i) const
+    {
+        return !touchesLow_[i] && !touchesHigh_[i];
+    }
+
+    //- The smallest distance, over the movable directions, between the body's
+    //  box displaced by d and the domain's faces [m]; `where` names the face
+    //  (e.g. "z min"). GREAT when no direction moves.
+    scalar gap(const vector& d, word& where) const;
+
+    //- The displacement of the next mesh update. A component along a
+    //  direction that cannot move, or one that puts the body box on or
+    //  beyond a domain face, is a FatalError naming it (the application
+    //  checks both first and holds the pose instead).
+    void setDisplacement(const vector& d);
+
+    const vector& displacement() const
+    {
+        return displacement_;
+    }
+
+    //- The mesh points for the current displacement
+    virtual tmp<pointField> curPoints() const;
+
+    //- Nothing to solve: the map is explicit
+    virtual void solve()
+    {}
+};
+
+} // End namespace Foam
+
+#endif

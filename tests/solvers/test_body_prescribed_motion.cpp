@@ -1,0 +1,324 @@
+// pfcFluidFoam carrying a moving rigid body (cases/body_prescribed_motion): a
+// cube of side 4 mm moving down at 10 mm/s through a fluid at rest (mu 1 Pa s,
+// Re 0.04) on a quarter domain with two symmetry planes, the mesh moved by
+// pfcBodyStretch. The body participant is a prescribed motion played by this
+// test binary (PrescribedBody.DISABLED_SendsPoseOfConstantVelocity, started by
+// `pfc run` from the case file), through the real coupler and pfc_client.
+// Checked: the body patch's points follow the pose exactly, continuity holds to
+// solver tolerance on the moving mesh, the traction is the whole cube's
+// (mirror images summed), its buoyancy Archimedes' and its drag Stokes' with
+// the confinement of the box; freezing near a wall, mesh limits and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pfc/client/participant.hpp"
+#include "pfc/protocol/fields.hpp"
+#include "solver_test_support.hpp"
+
+namespace fs = std::filesystem;
+using pfc::protocol::fields::BodyKinematics;
+using pfc::protocol::fields::BodyTraction;
+using pfc::test::edit;
+using pfc::test::read_csv;
+using pfc::test::read_file;
+using pfc::test::run_pfc;
+
+namespace {
+
+// The case's geometry and fluid (cases/body_prescribed_motion/README.md).
+constexpr double kHalfSide = 0.002;  // [m] the cube's half side
+constexpr double kCentreZ = 0.03;    // [m] its centre at t = 0
+constexpr double kBoxHalfWidth = 0.02, kBoxHeight = 0.06;
+constexpr double kRho = 1000, kNu = 1e-3, kG = 9.81;
+constexpr double kPi = 3.14159265358979323846;
+
+struct Vec {
+  double x = 0, y = 0, z = 0;
+};
+
+Vec parse_vec(const char* text, const char* what) {
+  Vec v;
+  if (!text || std::sscanf(text, "%lf %lf %lf", &v.x, &v.y, &v.z) != 3)
+    throw std::runtime_error(std::string(what) + ": expected three numbers, got '" + (text ? text : "") + "'");
+  return v;
+}
+
+// The points of an OpenFOAM ascii pointField file (polyMesh/points).
+std::vector<Vec> read_points(const fs::path& file) {
+  const std::string text = read_file(file);
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(R"(\n(\d+)\s*\n\()")))
+    throw std::runtime_error(file.string() + ": no point list");
+  const std::size_t n = std::stoul(m[1].str());
+  std::vector<Vec> points;
+  points.reserve(n);
+  std::istringstream in(text.substr(static_cast<std::size_t>(m.position(0) + m.length(0))));
+  for (std::size_t i = 0; i < n; ++i) {
+    char open = 0, close = 0;
+    Vec p;
+    in >> open >> p.x >> p.y >> p.z >> close;
+    if (!in || open != '(' || close != ')')
+      throw std::runtime_error(file.string() + ": bad point " + std::to_string(i));
+    points.push_back(p);
+  }
+  return points;
+}
+
+fs::path copy_body_case(const std::string& tag) { return pfc::test::copy_case("body_prescribed_motion", tag); }
+
+// The run's time folders that hold a moved mesh, with their time.
+std::vector<std::pair<double, fs::path>> moved_meshes(const fs::path& fluid) {
+  std::vector<std::pair<double, fs::path>> out;
+  for (const auto& e : fs::directory_iterator(fluid)) {
+    char* end = nullptr;
+    const std::string name = e.path().filename().string();
+    const double t = std::strtod(name.c_str(), &end);
+    if (end && *end == 0 && t > 0 && fs::exists(e.path() / "polyMesh/points")) out.emplace_back(t, e.path());
+  }
+  return out;
+}
+
+double max_of(const std::vector<double>& v) {
+  double m = -INFINITY;
+  for (double x : v) m = std::max(m, x);
+  return m;
+}
+
+// Stokes drag of a cube of volume V moving at U: 3 pi mu U d_n K with d_n the
+// diameter of the sphere of equal volume and K = 1.08 the cube's dynamic shape
+// factor (Hinds, Aerosol Technology, 2nd ed., Table 3.2), times the wall
+// correction of Haberman & Sayre (1958) for that sphere on the axis of a
+// cylinder of the box's half width.
+double confined_cube_drag(double U) {
+  const double volume = std::pow(2 * kHalfSide, 3);
+  const double d_n = std::cbrt(6 * volume / kPi);
+  const double unbounded = 3 * kPi * kRho * kNu * U * d_n * 1.08;
+  const double l = d_n / 2 / kBoxHalfWidth;
+  const double wall = (1 - 0.75857 * std::pow(l, 5)) /
+                      (1 - 2.1050 * l + 2.0865 * std::pow(l, 3) - 1.7068 * std::pow(l, 5) + 0.72603 * std::pow(l, 6));
+  return unbounded * wall;
+}
+
+}  // namespace
+
+// The prescribed body: in window k it sends the pose at the window's end
+// (BODY-SPEC timing), x(t) = centre + velocity t, no rotation, and writes the
+// traction it receives to body_traction_received.csv. Run by `pfc run` only
+// (the case file starts this test binary with this filter).
+TEST(PrescribedBody, DISABLED_SendsPoseOfConstantVelocity) {
+  const Vec c = parse_vec(std::getenv("PFC_TEST_BODY_CENTRE"), "PFC_TEST_BODY_CENTRE");
+  const Vec v = parse_vec(std::getenv("PFC_TEST_BODY_VELOCITY"), "PFC_TEST_BODY_VELOCITY");
+  pfc::client::Participant body("body", {BodyKinematics::name}, {BodyTraction::name});
+  std::ofstream received("body_traction_received.csv");
+  received << "window,Fx,Fy,Fz,Tx,Ty,Tz\n";
+  received.precision(12);
+  pfc::client::Window w;
+  while (body.next_window(w)) {
+    if (body.has(BodyTraction::name)) {
+      const auto t = body.read(BodyTraction::name);
+      ASSERT_EQ(t.count(), BodyTraction::width);
+      received << t.header->sync_point;
+      for (std::size_t i = 0; i < BodyTraction::width; ++i) received << "," << t.f64()[i];
+      received << "\n" << std::flush;
+    }
+    for (int s = 0; s < w.substeps; ++s) body.heartbeat();
+    const double t = w.time + w.length;
+    double k[BodyKinematics::width] = {};
+    k[BodyKinematics::x] = c.x + v.x * t;
+    k[BodyKinematics::y] = c.y + v.y * t;
+    k[BodyKinematics::z] = c.z + v.z * t;
+    k[BodyKinematics::q0] = 1;
+    k[BodyKinematics::vx] = v.x;
+    k[BodyKinematics::vy] = v.y;
+    k[BodyKinematics::vz] = v.z;
+    body.write(BodyKinematics::name, k, BodyKinematics::width);
+    body.finish_window();
+  }
+}
+
+TEST(BodyPrescribedMotion, MeshFollowsThePoseContinuityHoldsAndTheDragIsStokes) {
+  const fs::path dir = copy_body_case("moving");
+  const auto r = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double vz = -0.01;
+
+  // (a) The body's points follow the pose exactly; the walls stay.
+  const auto reference = read_points(dir / "fluid/constant/polyMesh/points");
+  const auto meshes = moved_meshes(dir / "fluid");
+  ASSERT_GE(meshes.size(), 3u) << "moved meshes written every 0.1 s";
+  const double tol = 1e-12;
+  for (const auto& [t, folder] : meshes) {
+    const auto points = read_points(folder / "polyMesh/points");
+    ASSERT_EQ(points.size(), reference.size());
+    double body_error = 0, wall_error = 0;
+    std::size_t body_points = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Vec& X = reference[i];
+      const Vec& x = points[i];
+      if (X.x <= kHalfSide + tol && X.y <= kHalfSide + tol && std::abs(X.z - kCentreZ) <= kHalfSide + tol) {
+        ++body_points;
+        body_error = std::max({body_error, std::abs(x.x - X.x), std::abs(x.y - X.y), std::abs(x.z - (X.z + vz * t))});
+      }
+      if (X.z <= tol || X.z >= kBoxHeight - tol) wall_error = std::max(wall_error, std::abs(x.z - X.z));
+      EXPECT_GE(x.z, 0.0);
+    }
+    EXPECT_EQ(body_points, 5u * 5 * 9 - 4 * 4 * 7) << "the quarter cube's surface points";
+    EXPECT_LT(body_error, 1e-9) << "t = " << t;
+    EXPECT_EQ(wall_error, 0.0) << "t = " << t;
+  }
+
+  const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
+  const auto time = m.column("time"), z = m.column("body_z"), fz = m.column("body_Fz");
+  ASSERT_EQ(time.size(), 60u);
+  for (std::size_t i = 0; i < time.size(); ++i) EXPECT_NEAR(z[i], kCentreZ + vz * time[i], 1e-12) << i;
+
+  // (b) Continuity on the moving mesh at the solver's tolerance.
+  const double continuity = max_of(m.column("continuity_error"));
+  std::printf("largest continuity error (OpenFOAM's sum local) %.3e\n", continuity);
+  EXPECT_LT(continuity, 1e-9);
+  EXPECT_LT(max_of(m.column("max_non_orthogonality")), 1e-3) << "the stretched mesh stays Cartesian";
+  EXPECT_EQ(max_of(m.column("body_frozen")), 0.0);
+
+  // (c) The whole cube's force: the mirror images cancel sideways; upwards,
+  // buoyancy plus the drag of the downward motion.
+  const double volume = std::pow(2 * kHalfSide, 3);
+  const double buoyancy = kRho * kG * volume;
+  const double drag = fz.back() - buoyancy;
+  const double expected = confined_cube_drag(-vz);
+  std::printf("drag %.6e N, expected (Stokes cube, confined) %.6e N: %+.1f%%\n", drag, expected,
+              100 * (drag / expected - 1));
+  // The box's walls only add drag; this coarse mesh (4 cells per half side of
+  // the cube, the far field graded to 3.8 mm) gives +81% over the confined
+  // estimate (README.md), so only the sign and the magnitude are checked here.
+  EXPECT_GT(drag, expected);
+  EXPECT_LT(drag, 2 * expected);
+  EXPECT_LT(std::abs(m.column("body_Fx").back()), 1e-12 * fz.back());
+  EXPECT_LT(std::abs(m.column("body_Fy").back()), 1e-12 * fz.back());
+
+  // What the body received is what the fluid computed, one window later.
+  const auto got = read_csv(dir / "body_traction_received.csv");
+  const auto got_fz = got.column("Fz");
+  ASSERT_EQ(got_fz.size(), fz.size() - 1);
+  EXPECT_NEAR(got_fz.back(), fz[fz.size() - 2], 1e-6 * std::abs(fz[fz.size() - 2]));
+}
+
+// A body at rest in a fluid at rest feels Archimedes' buoyancy, whole (four
+// quarter images), and nothing sideways; it needs no kinematics.
+TEST(BodyPrescribedMotion, FixedBodyFeelsArchimedesBuoyancy) {
+  const fs::path dir = copy_body_case("fixed");
+  edit(dir / "fluid/constant/couplingProperties", R"(freezeGap\s+[0-9.eE+-]+;)", "freezeGap 0.001;\n    fixed true;");
+  edit(dir / "case.yaml", R"(needs: \[body_kinematics\])", "needs: []");
+  edit(dir / "case.yaml", R"(end: 0.3)", "end: 0.05");
+  const auto r = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
+  const double buoyancy = kRho * kG * std::pow(2 * kHalfSide, 3);
+  // The pressure starts at 0 and relaxes to the hydrostatic one (5e-5 left at 0.05 s).
+  EXPECT_NEAR(m.column("body_Fz").back(), buoyancy, 2e-4 * buoyancy);
+  EXPECT_LT(std::abs(m.column("body_Fx").back()), 1e-9 * buoyancy);
+  EXPECT_LT(std::abs(m.column("body_Tx").back()) + std::abs(m.column("body_Tz").back()), 1e-12);
+  EXPECT_EQ(m.column("body_z").back(), kCentreZ);
+}
+
+// Driven at 0.1 m/s into the floor, the mesh stops following at freezeGap and
+// holds its pose; the run goes on without a NaN.
+TEST(BodyPrescribedMotion, MeshHoldsItsPoseBelowTheFreezeGap) {
+  const fs::path dir = copy_body_case("freeze");
+  edit(dir / "case.yaml", R"(PFC_TEST_BODY_VELOCITY=0 0 -0.01)", "PFC_TEST_BODY_VELOCITY=0 0 -0.1");
+  const auto r = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
+  const auto gap = m.column("body_gap"), frozen = m.column("body_frozen"), time = m.column("time");
+  const double freeze_gap = 0.001, initial_gap = kCentreZ - kHalfSide;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    const double requested_gap = initial_gap - 0.1 * time[i];
+    EXPECT_GE(gap[i], freeze_gap) << i;
+    if (requested_gap >= freeze_gap) {
+      EXPECT_NEAR(gap[i], requested_gap, 1e-12) << i;
+    } else {
+      EXPECT_EQ(frozen[i], 1.0) << i;
+    }
+  }
+  EXPECT_EQ(frozen.back(), 1.0);
+  EXPECT_TRUE(std::isfinite(m.column("body_Fz").back()));
+  EXPECT_NE(read_file(dir / "run/logs/fluid.log").find("below freezeGap 0.001 m: the mesh holds its pose"),
+            std::string::npos);
+}
+
+// Squeezed cells pass a limit of the case: the run stops naming it and the
+// sync point.
+TEST(BodyPrescribedMotion, MeshQualityLimitStopsTheRun) {
+  const fs::path dir = copy_body_case("quality");
+  edit(dir / "case.yaml", R"(PFC_TEST_BODY_VELOCITY=0 0 -0.01)", "PFC_TEST_BODY_VELOCITY=0 0 -0.1");
+  edit(dir / "fluid/constant/couplingProperties", R"(minVolume 0;)", "minVolume 5e-11;");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("smallest cell volume"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("is not above the limit minVolume 5e-11"), std::string::npos) << r.output;
+  EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(at sync point [1-9][0-9]* \(t = )"))) << r.output;
+}
+
+// Bad input: each a clear error before the first window.
+TEST(BodyPrescribedMotion, BodyPatchMissingFromTheMeshIsNamedWithThePatchesThatExist) {
+  const fs::path dir = copy_body_case("nopatch");
+  edit(dir / "fluid/constant/couplingProperties", R"(patch\s+body;)", "patch sphere;");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("couplingProperties: body { patch sphere; }: the mesh has no patch 'sphere'; its patches "
+                          "are (body walls symmetryX symmetryY)"),
+            std::string::npos)
+      << r.output;
+}
+
+TEST(BodyPrescribedMotion, BodyOutsideTheMeshIsRefused) {
+  const fs::path dir = copy_body_case("outside");
+  edit(dir / "fluid/constant/couplingProperties", R"(centre\s+\(0 0 0.03\);)", "centre (0 0 0.07);");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("body { centre (0 0 0.07); } lies outside the mesh"), std::string::npos) << r.output;
+}
+
+TEST(BodyPrescribedMotion, CentreAwayFromTheBodyPatchIsRefused) {
+  const fs::path dir = copy_body_case("offcentre");
+  edit(dir / "fluid/constant/couplingProperties", R"(centre\s+\(0 0 0.03\);)", "centre (0 0 0.02);");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("the patch lies around (0 0 0.03)"), std::string::npos) << r.output;
+}
+
+TEST(BodyPrescribedMotion, MovingBodyWithoutDynamicMeshDictSaysWhatToAdd) {
+  const fs::path dir = copy_body_case("nodynamic");
+  fs::remove(dir / "fluid/constant/dynamicMeshDict");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("constant/dynamicMeshDict is absent: add constant/dynamicMeshDict with"), std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("motionSolver pfcBodyStretch;"), std::string::npos) << r.output;
+}
+
+TEST(BodyPrescribedMotion, DynamicMeshDictWithoutBodySaysWhatToAdd) {
+  const fs::path dir = copy_body_case("nobody");
+  edit(dir / "fluid/constant/couplingProperties", R"(body\s*\{[^}]*\})", "");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("selects the motion solver pfcBodyStretch, but"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("has no body dictionary; add body {"), std::string::npos) << r.output;
+}
+
+TEST(BodyPrescribedMotion, MotionAcrossASymmetryPlaneIsRefused) {
+  const fs::path dir = copy_body_case("acrosssymmetry");
+  edit(dir / "case.yaml", R"(PFC_TEST_BODY_VELOCITY=0 0 -0.01)", "PFC_TEST_BODY_VELOCITY=0.01 0 -0.01");
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("body_kinematics at sync point 0 moves the body"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("so the mesh cannot follow"), std::string::npos) << r.output;
+}
