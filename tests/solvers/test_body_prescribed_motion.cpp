@@ -172,6 +172,7 @@ TEST(BodyPrescribedMotion, MeshFollowsThePoseContinuityHoldsAndTheDragIsStokes) 
       EXPECT_GE(x.z, 0.0);
     }
     EXPECT_EQ(body_points, 5u * 5 * 9 - 4 * 4 * 7) << "the quarter cube's surface points";
+    std::printf("t = %g s: %zu body points, largest distance from the pose %.3e m\n", t, body_points, body_error);
     EXPECT_LT(body_error, 1e-9) << "t = " << t;
     EXPECT_EQ(wall_error, 0.0) << "t = " << t;
   }
@@ -230,15 +231,17 @@ TEST(BodyPrescribedMotion, FixedBodyFeelsArchimedesBuoyancy) {
 }
 
 // Driven at 0.1 m/s into the floor, the mesh stops following at freezeGap and
-// holds its pose; the run goes on without a NaN.
+// holds its pose; the run goes on without a NaN. freezeGap 8 mm keeps the
+// squeezed cells' viscous number nu dt / dz^2 below 5 (README.md, "Time step").
 TEST(BodyPrescribedMotion, MeshHoldsItsPoseBelowTheFreezeGap) {
   const fs::path dir = copy_body_case("freeze");
   edit(dir / "case.yaml", R"(PFC_TEST_BODY_VELOCITY=0 0 -0.01)", "PFC_TEST_BODY_VELOCITY=0 0 -0.1");
+  edit(dir / "fluid/constant/couplingProperties", R"(freezeGap\s+[0-9.eE+-]+;)", "freezeGap 0.008;");
   const auto r = run_pfc(dir / "case.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
   const auto gap = m.column("body_gap"), frozen = m.column("body_frozen"), time = m.column("time");
-  const double freeze_gap = 0.001, initial_gap = kCentreZ - kHalfSide;
+  const double freeze_gap = 0.008, initial_gap = kCentreZ - kHalfSide;
   for (std::size_t i = 0; i < time.size(); ++i) {
     const double requested_gap = initial_gap - 0.1 * time[i];
     EXPECT_GE(gap[i], freeze_gap) << i;
@@ -250,7 +253,7 @@ TEST(BodyPrescribedMotion, MeshHoldsItsPoseBelowTheFreezeGap) {
   }
   EXPECT_EQ(frozen.back(), 1.0);
   EXPECT_TRUE(std::isfinite(m.column("body_Fz").back()));
-  EXPECT_NE(read_file(dir / "run/logs/fluid.log").find("below freezeGap 0.001 m: the mesh holds its pose"),
+  EXPECT_NE(read_file(dir / "run/logs/fluid.log").find("below freezeGap 0.008 m: the mesh holds its pose"),
             std::string::npos);
 }
 
