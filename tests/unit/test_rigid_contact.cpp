@@ -3,7 +3,8 @@
 // body_simulation.hpp), in process: the restitution over a range of inputs
 // against the input (the law allows a tensile normal force at the end of a
 // contact), Hertz's contact time and overlap, no contact steps far from walls,
-// a cylinder's contact point, rolling resistance, the lubrication formula.
+// a cylinder's contact point and elastic bounce, a tube rolling in planar
+// motion, rolling resistance, the lubrication formula.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
