@@ -1,7 +1,8 @@
 // pfc-rigidbody: the large body's motion as a pfc participant (role body), or
 // alone (--standalone). Reads its input file (docs/rigidbody-service.md), then
 // per window: reads the fluid traction and DEM contact forces of the previous
-// window (zero in window 0), advances the body over the window, sends its
+// window (window 0: contact forces zero, the fluid's traction that balances
+// gravity), advances the body over the window, sends its
 // kinematics at the window's end and writes one trajectory row.
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -146,8 +147,16 @@ int main(int argc, char** argv) {
     out.write(body.row());
     pfc::client::Window w;
     std::uint64_t windows = 0;
+    const bool fluid_coupled = std::find(needs.begin(), needs.end(), BodyTraction::name) != needs.end();
     while (participant->next_window(w)) {
-      const Wrench fluid = received(*participant, needs, BodyTraction::name);
+      Wrench fluid = received(*participant, needs, BodyTraction::name);
+      // The start-up window: the fluid's first traction comes at its end. A
+      // body released in a fluid at rest feels the fluid's pressure at once, so
+      // a window of free fall without it would be an impulsive start (the
+      // fluid's history force remembers it for the rest of the run); the fluid
+      // holds the body for that window instead: no acceleration, gravity
+      // balanced, the initial velocities kept.
+      if (fluid_coupled && !participant->has(BodyTraction::name)) fluid.force = -config.mass.mass * config.gravity;
       const Wrench dem = received(*participant, needs, ContactForces::name);
       if (received_any(*participant, needs)) guard.check(w.index, body.received_acceleration(fluid, dem));
       body.advance(w.length, w.substeps, fluid, dem);

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -127,3 +128,28 @@ TEST(RigidbodyCoupled, AnAccelerationAboveTheGuardsBoundStopsTheRun) {
 }
 
 }  // namespace
+
+// Window 0 comes before the fluid's first traction: the fluid holds the body
+// (a traction that balances gravity), so a body released at rest stays at
+// rest for that window instead of starting with a window of free fall.
+TEST(RigidbodyCoupled, FluidHoldsTheBodyInTheStartUpWindow) {
+  const fs::path dir = write_case("startup", "gravity: [0, 0, -9.81]\n");
+  const Result r = pfc_run(dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::vector<std::string> names;
+  const auto rows = rows_of(dir / "trajectory.csv", names);
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kWindows + 1));
+  EXPECT_NEAR(rows[1][column(names, "fluid_fz")], 9.81, 1e-12) << "the held body's traction is its weight";
+  EXPECT_EQ(rows[1][column(names, "vz")], 0.0);
+  EXPECT_EQ(rows[1][column(names, "z")], 0.0);
+  // From window 1 on, the received traction and gravity move it.
+  std::vector<double> sent(6);
+  double vz = 0;
+  for (int k = 1; k < kWindows; ++k) {
+    pfc::dummy::fill("body_traction", static_cast<std::uint64_t>(k - 1), sent);
+    vz += kWindow * (sent[2] / 1.0 - 9.81);
+    EXPECT_NEAR(rows[static_cast<std::size_t>(k + 1)][column(names, "vz")], vz, 1e-9 * (1 + std::abs(vz)))
+        << "window " << k;
+  }
+  fs::remove_all(dir);
+}
