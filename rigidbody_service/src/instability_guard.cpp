@@ -14,8 +14,9 @@ namespace {
 constexpr double kGrowth = 1.05;
 constexpr const char* kFixes =
     "the explicit (serial staggered) exchange of the fluid force is unstable when the fluid's added mass is "
-    "large against the body's: use a denser body (body.density), a shorter coupling window (time.window in "
-    "the case file), or an implicit (iterated) coupling of fluid and body";
+    "large against the body's (docs/rigidbody-service.md, \"Instability guard\"): use a denser body "
+    "(body.density); a shorter coupling window does not remove this instability, and pfc has no iterated "
+    "fluid-body coupling yet";
 }  // namespace
 
 void InstabilityGuard::check(std::uint64_t sync_point, const Vector3d& a) {

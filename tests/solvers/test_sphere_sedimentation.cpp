@@ -1,0 +1,70 @@
+// cases/sphere_sedimentation with the real programs (pfc-rigidbody + pfcFluidFoam
+// on the moving body-fitted mesh), short: experiment E4 of ten Cate et al. 2002
+// on the coarse mesh to t = 0.2 s (a few seconds of wall time). The case's check
+// compares the sphere's velocity with the measured E4 curve at every measured
+// point from 0.08 s on (within 10%); this test runs the case and the check and
+// asserts the figure. A second run with a body far lighter than the oil shows
+// that the explicit body-fluid coupling, unstable there (added mass), stops with
+// the growing quantity named, not with a NaN.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <regex>
+
+#include "solver_test_support.hpp"
+
+namespace {
+
+using namespace pfc::test;
+
+double number_after(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(pattern))) {
+    ADD_FAILURE() << "'" << pattern << "' not in the check's output:\n" << text;
+    return NAN;
+  }
+  return std::stod(m[1].str());
+}
+
+}  // namespace
+
+TEST(SphereSedimentation, ShortE4FallFollowsTheMeasuredVelocity) {
+  const fs::path dir = copy_case("sphere_sedimentation", "short");
+  const PfcRun run = run_pfc(dir / "case-short.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("left out: no particles"), std::string::npos) << run.output;
+
+  const fs::path out = dir / "check.out";
+  const std::string cmd =
+      "/usr/bin/python3 " + (dir / "check").string() + " case-short.yaml > " + out.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string report = read_file(out);
+  std::printf("%s", report.c_str());
+  const double worst = number_after(report, R"(largest error ([-+0-9.]+)%)");
+  EXPECT_LE(std::abs(worst), 10.0) << "largest velocity error against the measured E4 points [%]";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << report;
+  if (HasFailure())
+    std::printf("[sphere_sedimentation] the run is kept in %s\n", dir.c_str());
+  else
+    fs::remove_all(dir);
+}
+
+// A sphere of density 96 kg/m3 in the E4 oil (960): density ratio 0.1, added
+// mass five times the body's own. The staggered scheme amplifies the fluid's
+// answer window after window; the body's instability guard stops the run.
+TEST(SphereSedimentation, LightBodyStopsNamingTheGrowingAcceleration) {
+  const fs::path dir = copy_case("sphere_sedimentation", "light");
+  edit(dir / "body-E4.yaml", R"(density: 1120)", "density: 96");
+  edit(dir / "case-short.yaml", R"(end: [0-9.eE+-]+)", "end: 0.1");
+  const PfcRun run = run_pfc(dir / "case-short.yaml");
+  EXPECT_NE(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("participant 'body'"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("acceleration"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("sync point"), std::string::npos) << run.output;
+  EXPECT_EQ(run.output.find("nan"), std::string::npos) << run.output;
+  if (HasFailure())
+    std::printf("[sphere_sedimentation] the run is kept in %s\n", dir.c_str());
+  else
+    fs::remove_all(dir);
+}
