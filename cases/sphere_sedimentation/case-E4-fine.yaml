@@ -6,7 +6,7 @@ pfc_case: 1
 name: sphere_sedimentation_E4_fine
 time:
   window: 2.0e-3               # one fluid step [s]; Courant < 0.35 on the fine mesh at 0.13 m/s
-  end: 1.0
+  end: 0.9
 transport:
   type: zmq
   timeout: 120

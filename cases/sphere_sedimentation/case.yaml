@@ -1,4 +1,4 @@
-# E4 on the medium mesh, released at rest until t = 1 s (before the floor slows it).
+# E4 on the medium mesh, released at rest until t = 0.9 s (the mesh quality limit comes at about 0.93 s, README.md).
 # Resolved sphere sedimentation, ten Cate et al. 2002 experiment E4 (README.md):
 # pfc-rigidbody (the sphere, Newton-Euler) + pfcFluidFoam (OpenFOAM, body-fitted
 # mesh moving with the sphere), mesh level medium. Check: cases/sphere_sedimentation/check case.yaml
@@ -6,7 +6,7 @@ pfc_case: 1
 name: sphere_sedimentation_E4_medium
 time:
   window: 2.0e-3               # one fluid step [s]; Courant < 0.35 on the fine mesh at 0.13 m/s
-  end: 1.0
+  end: 0.9
 transport:
   type: zmq
   timeout: 120
