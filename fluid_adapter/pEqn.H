@@ -106,11 +106,23 @@ while (pimple.correctNonOrthogonal())
         phiI = phi/voidfractionf;                            // interstitial
         p.relax();
         // The cell pressure gradient from the one pressure per face; the velocity
-        // obeys its cell's momentum equation with it.
-        gradp = fvc::surfaceIntegrate
-        (
-            consistentFacePressure(p, K, voidfraction*HbyA + K*g)*mesh.Sf()
-        );
+        // obeys its cell's momentum equation with it. Without particles the fluid
+        // is one phase with no resistance jumps, and the Gauss gradient of the
+        // linear face pressure (pimpleFoam's) is kept: the consistent face
+        // pressure's correction, of order D^2 times the curvature of HbyA, doubled
+        // the drag of a resolved body's wall on a mesh of 4 cells per half side
+        // (docs/fluid-adapter.md, "The body").
+        if (withParticles)
+        {
+            gradp = fvc::surfaceIntegrate
+            (
+                consistentFacePressure(p, K, voidfraction*HbyA + K*g)*mesh.Sf()
+            );
+        }
+        else
+        {
+            gradp = fvc::grad(p);
+        }
         gradp.correctBoundaryConditions();
         U = HbyA + rAU*voidfraction*(g - gradp);
         U.correctBoundaryConditions();

@@ -197,11 +197,9 @@ TEST(BodyPrescribedMotion, MeshFollowsThePoseContinuityHoldsAndTheDragIsStokes) 
   const double expected = confined_cube_drag(-vz);
   std::printf("drag %.6e N, expected (Stokes cube, confined) %.6e N: %+.1f%%\n", drag, expected,
               100 * (drag / expected - 1));
-  // The box's walls only add drag; this coarse mesh (4 cells per half side of
-  // the cube, the far field graded to 3.8 mm) gives +81% over the confined
-  // estimate (README.md), so only the sign and the magnitude are checked here.
-  EXPECT_GT(drag, expected);
-  EXPECT_LT(drag, 2 * expected);
+  // 10%: 4 cells per half side of the cube, and the estimate leaves out the end
+  // walls 26 mm away (README.md).
+  EXPECT_NEAR(drag, expected, 0.1 * expected);
   EXPECT_LT(std::abs(m.column("body_Fx").back()), 1e-12 * fz.back());
   EXPECT_LT(std::abs(m.column("body_Fy").back()), 1e-12 * fz.back());
 
@@ -210,6 +208,28 @@ TEST(BodyPrescribedMotion, MeshFollowsThePoseContinuityHoldsAndTheDragIsStokes) 
   const auto got_fz = got.column("Fz");
   ASSERT_EQ(got_fz.size(), fz.size() - 1);
   EXPECT_NEAR(got_fz.back(), fz[fz.size() - 2], 1e-6 * std::abs(fz[fz.size() - 2]));
+}
+
+// In the body's frame the moving case is a cube at rest in a box whose walls
+// move up at 10 mm/s, fluid entering at the floor and leaving at the top: on a
+// static mesh, the same drag (the end walls differ: 0.5% allowed).
+TEST(BodyPrescribedMotion, MovingMeshDragEqualsTheStaticDragInTheBodysFrame) {
+  const fs::path moving = copy_body_case("frame-moving"), still = copy_body_case("frame-static");
+  for (const auto& dir : {moving, still}) edit(dir / "case.yaml", R"(end: 0.3)", "end: 0.1");
+  fs::remove(still / "fluid/constant/dynamicMeshDict");
+  edit(still / "fluid/constant/couplingProperties", R"(freezeGap\s+[0-9.eE+-]+;)", "freezeGap 0.001;\n    fixed true;");
+  edit(still / "case.yaml", R"(needs: \[body_kinematics\])", "needs: []");
+  edit(still / "fluid/0/U", R"(walls\s+\{ type noSlip; \})", "walls { type fixedValue; value uniform (0 0 0.01); }");
+  const auto a = run_pfc(moving / "case.yaml");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const auto b = run_pfc(still / "case.yaml");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const double fz_moving = read_csv(moving / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back();
+  const double fz_static = read_csv(still / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back();
+  const double buoyancy = kRho * kG * std::pow(2 * kHalfSide, 3);
+  std::printf("drag on the moving mesh %.6e N, on the static mesh in the body's frame %.6e N\n", fz_moving - buoyancy,
+              fz_static - buoyancy);
+  EXPECT_NEAR(fz_moving - buoyancy, fz_static - buoyancy, 0.005 * (fz_static - buoyancy));
 }
 
 // A body at rest in a fluid at rest feels Archimedes' buoyancy, whole (four
@@ -223,8 +243,9 @@ TEST(BodyPrescribedMotion, FixedBodyFeelsArchimedesBuoyancy) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
   const double buoyancy = kRho * kG * std::pow(2 * kHalfSide, 3);
-  // The pressure starts at 0 and relaxes to the hydrostatic one (5e-5 left at 0.05 s).
-  EXPECT_NEAR(m.column("body_Fz").back(), buoyancy, 2e-4 * buoyancy);
+  // The pressure starts at 0 and relaxes to the hydrostatic one (0.3% left at
+  // 0.05 s); a missing mirror image would be 25% off.
+  EXPECT_NEAR(m.column("body_Fz").back(), buoyancy, 5e-3 * buoyancy);
   EXPECT_LT(std::abs(m.column("body_Fx").back()), 1e-9 * buoyancy);
   EXPECT_LT(std::abs(m.column("body_Tx").back()) + std::abs(m.column("body_Tz").back()), 1e-12);
   EXPECT_EQ(m.column("body_z").back(), kCentreZ);
