@@ -9,7 +9,9 @@ volScalarField rAU(1.0/UEqn.A());
 const volVectorField H(UEqn.H());
 volVectorField HbyA(constrainHbyA(rAU*H, U, p));
 const volScalarField K("K", sqr(voidfraction)*rAU);      // superficial conductance [s]
-const surfaceScalarField Kf(seriesConductance(K));
+// Without particles (a resolved body in a single-phase fluid) the face values
+// are pimpleFoam's linear ones (seriesFaceInterpolation.H).
+const surfaceScalarField Kf(seriesConductance(K, withParticles));
 
 // The flux without the pressure, plus the transient Rhie-Chow term (ddtCorr),
 // without which the velocity oscillates cell to cell when the inflow changes.
@@ -18,7 +20,7 @@ const surfaceScalarField Kf(seriesConductance(K));
 surfaceScalarField qHbyA
 (
     "qHbyA",
-    Kf*(seriesDriveFlux(H/voidfraction + g) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
+    Kf*(seriesDriveFlux(H/voidfraction + g, withParticles) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
 );
 
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity

@@ -41,10 +41,19 @@ namespace Foam
 
 // Face conductance of two half cells in series; on non-coupled boundary faces the
 // conductance of the boundary cell (the patch values of K may be anything).
-inline tmp<surfaceScalarField> seriesConductance(const volScalarField& K)
+// inSeries false: linear interpolation, pimpleFoam's, for a fluid without
+// particles (no resistance jumps): the series weights are reverse-linear, first
+// order on a graded mesh, and on the graded O-grid of a resolved body they
+// changed its force by tens of percent in a transient.
+inline tmp<surfaceScalarField> seriesConductance(const volScalarField& K, const bool inSeries = true)
 {
     const volScalarField resistance("resistance", 1.0/K);
-    tmp<surfaceScalarField> tKf(1.0/reverseLinear<scalar>(K.mesh()).interpolate(resistance));
+    tmp<surfaceScalarField> tKf
+    (
+        inSeries
+      ? 1.0/reverseLinear<scalar>(K.mesh()).interpolate(resistance)
+      : linear<scalar>(K.mesh()).interpolate(K)
+    );
     surfaceScalarField& Kf = tKf.ref();
     Kf.rename("Kf");
     surfaceScalarField::Boundary& Kfb = Kf.boundaryFieldRef();
@@ -60,10 +69,18 @@ inline tmp<surfaceScalarField> seriesConductance(const volScalarField& K)
 
 // The driving term a/K of each cell interpolated to the faces with the weights of
 // two conductors in series (reverse-linear), as a flux: drive_f . S_f [m4/s2].
-inline tmp<surfaceScalarField> seriesDriveFlux(const volVectorField& drive)
+// inSeries false: linear weights (see seriesConductance).
+inline tmp<surfaceScalarField> seriesDriveFlux(const volVectorField& drive, const bool inSeries = true)
 {
     const fvMesh& mesh = drive.mesh();
-    tmp<surfaceScalarField> tflux(reverseLinear<vector>(mesh).interpolate(drive) & mesh.Sf());
+    tmp<surfaceScalarField> tflux
+    (
+        (
+            inSeries
+          ? reverseLinear<vector>(mesh).interpolate(drive)
+          : linear<vector>(mesh).interpolate(drive)
+        ) & mesh.Sf()
+    );
     surfaceScalarField::Boundary& fb = tflux.ref().boundaryFieldRef();
     forAll(fb, patchi)
     {

@@ -1,12 +1,12 @@
-# Short E4 run for the tests: coarse mesh, the first 0.2 s against the measured curve.
+# Short E4 run for the tests: medium mesh, the first 0.12 s against the measured curve.
 # Resolved sphere sedimentation, ten Cate et al. 2002 experiment E4 (README.md):
 # pfc-rigidbody (the sphere, Newton-Euler) + pfcFluidFoam (OpenFOAM, body-fitted
-# mesh moving with the sphere), mesh level coarse. Check: cases/sphere_sedimentation/check case-short.yaml
+# mesh moving with the sphere), mesh level medium. Check: cases/sphere_sedimentation/check case-short.yaml
 pfc_case: 1
-name: sphere_sedimentation_E4_coarse
+name: sphere_sedimentation_E4_short
 time:
   window: 2.0e-3               # one fluid step [s]; Courant < 0.35 on the fine mesh at 0.13 m/s
-  end: 0.2
+  end: 0.12
 transport:
   type: zmq
   timeout: 120
@@ -30,7 +30,7 @@ participants:
     args: [-case, fluid]
     setup: ["rm -rf fluid/constant/polyMesh fluid/0.* fluid/[1-9]* fluid/postProcessing",
             "cp fluid/constant/transportProperties.E4 fluid/constant/transportProperties",
-            "mesh/make_blockmesh.py --level coarse",
+            "mesh/make_blockmesh.py --level medium",
             "blockMesh -case fluid",
             "checkMesh -case fluid"]
     env: ["WM_PROJECT_DIR=/usr/share/openfoam"]

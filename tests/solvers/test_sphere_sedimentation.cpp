@@ -1,6 +1,6 @@
 // cases/sphere_sedimentation with the real programs (pfc-rigidbody + pfcFluidFoam
 // on the moving body-fitted mesh), short: experiment E4 of ten Cate et al. 2002
-// on the coarse mesh to t = 0.2 s (a few seconds of wall time). The case's check
+// on the medium mesh to t = 0.12 s (about 15 s of wall time). The case's check
 // compares the sphere's velocity with the measured E4 curve at every measured
 // point from 0.08 s on (within 10%); this test runs the case and the check and
 // asserts the figure. A second run with a body far lighter than the oil shows
