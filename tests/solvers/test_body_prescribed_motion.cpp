@@ -117,6 +117,8 @@ double confined_cube_drag(double U) {
 TEST(PrescribedBody, DISABLED_SendsPoseOfConstantVelocity) {
   const Vec c = parse_vec(std::getenv("PFC_TEST_BODY_CENTRE"), "PFC_TEST_BODY_CENTRE");
   const Vec v = parse_vec(std::getenv("PFC_TEST_BODY_VELOCITY"), "PFC_TEST_BODY_VELOCITY");
+  const char* omega = std::getenv("PFC_TEST_BODY_OMEGA");
+  const Vec spin = omega ? parse_vec(omega, "PFC_TEST_BODY_OMEGA") : Vec{};
   pfc::client::Participant body("body", {BodyKinematics::name}, {BodyTraction::name});
   std::ofstream received("body_traction_received.csv");
   received << "window,Fx,Fy,Fz,Tx,Ty,Tz\n";
@@ -140,6 +142,9 @@ TEST(PrescribedBody, DISABLED_SendsPoseOfConstantVelocity) {
     k[BodyKinematics::vx] = v.x;
     k[BodyKinematics::vy] = v.y;
     k[BodyKinematics::vz] = v.z;
+    k[BodyKinematics::wx] = spin.x;
+    k[BodyKinematics::wy] = spin.y;
+    k[BodyKinematics::wz] = spin.z;
     body.write(BodyKinematics::name, k, BodyKinematics::width);
     body.finish_window();
   }
@@ -289,6 +294,72 @@ TEST(BodyPrescribedMotion, MeshQualityLimitStopsTheRun) {
   EXPECT_NE(r.output.find("smallest cell volume"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("is not above the limit minVolume 5e-11"), std::string::npos) << r.output;
   EXPECT_TRUE(std::regex_search(r.output, std::regex(R"(at sync point [1-9][0-9]* \(t = )"))) << r.output;
+}
+
+namespace {
+// The faces of patch `name` of a mesh folder (polyMesh/faces and boundary), as
+// their centres (the mean of their points: the faces here are planar rectangles).
+std::vector<Vec> patch_face_centres(const fs::path& poly, const std::vector<Vec>& points, const std::string& name) {
+  const std::string boundary = read_file(poly / "boundary");
+  std::smatch m;
+  if (!std::regex_search(boundary, m, std::regex(name + R"(\s*\{[^}]*nFaces\s+(\d+);[^}]*startFace\s+(\d+);)")))
+    throw std::runtime_error((poly / "boundary").string() + ": no patch " + name);
+  const std::size_t n = std::stoul(m[1].str()), start = std::stoul(m[2].str());
+  const std::string faces = read_file(poly / "faces");
+  std::smatch h;
+  if (!std::regex_search(faces, h, std::regex(R"(\n(\d+)\s*\n\()"))) throw std::runtime_error("no face list");
+  std::istringstream in(faces.substr(static_cast<std::size_t>(h.position(0) + h.length(0))));
+  std::vector<Vec> centres;
+  for (std::size_t f = 0; f < start + n; ++f) {
+    std::size_t k = 0;
+    char c = 0;
+    in >> k >> c;
+    Vec sum;
+    for (std::size_t i = 0; i < k; ++i) {
+      std::size_t id = 0;
+      in >> id;
+      sum.x += points.at(id).x / k;
+      sum.y += points.at(id).y / k;
+      sum.z += points.at(id).z / k;
+    }
+    in >> c;
+    if (!in) throw std::runtime_error("bad face " + std::to_string(f));
+    if (f >= start) centres.push_back(sum);
+  }
+  return centres;
+}
+}  // namespace
+
+// The body patch's velocity is the mesh's translation plus w x (x_face - x_centre).
+TEST(BodyPrescribedMotion, BodyPatchVelocityIsTranslationPlusRotation) {
+  const fs::path dir = copy_body_case("rotation");
+  edit(dir / "case.yaml", R"(end: 0.3)", "end: 0.01");
+  edit(dir / "case.yaml", R"("PFC_TEST_BODY_VELOCITY=0 0 -0.01")",
+       R"("PFC_TEST_BODY_VELOCITY=0 0 -0.01", "PFC_TEST_BODY_OMEGA=0.5 -1 2")");
+  const auto r = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path last = dir / "fluid/0.01";
+  const auto points = read_points(last / "polyMesh/points");
+  const auto centres = patch_face_centres(dir / "fluid/constant/polyMesh", points, "body");
+  const std::string u = read_file(last / "U");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(u, m, std::regex(R"(body\s*\{[^}]*value\s+nonuniform List<vector>\s*(\d+)\s*\()")))
+      << u;
+  ASSERT_EQ(std::stoul(m[1].str()), centres.size());
+  std::istringstream in(u.substr(static_cast<std::size_t>(m.position(0) + m.length(0))));
+  const Vec w{0.5, -1, 2}, c{0, 0, kCentreZ - 0.01 * 0.01};
+  double error = 0;
+  for (const Vec& x : centres) {
+    char open = 0, close = 0;
+    Vec value;
+    in >> open >> value.x >> value.y >> value.z >> close;
+    ASSERT_TRUE(in && open == '(' && close == ')');
+    const Vec d{x.x - c.x, x.y - c.y, x.z - c.z};
+    const Vec expected{w.y * d.z - w.z * d.y, w.z * d.x - w.x * d.z, -0.01 + w.x * d.y - w.y * d.x};
+    error = std::max(
+        {error, std::abs(value.x - expected.x), std::abs(value.y - expected.y), std::abs(value.z - expected.z)});
+  }
+  EXPECT_LT(error, 1e-9) << "largest difference from v + w x r [m/s]";
 }
 
 // Bad input: each a clear error before the first window.
