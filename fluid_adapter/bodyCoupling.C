@@ -210,11 +210,17 @@ void BodyCoupling::move(int s, int n, double dt, Foam::volVectorField& U) {
     const Foam::vector target = d_start_ + f * (d_end_ - d_start_);
     Foam::word where;
     const double g = stretch_->gap(target, where);
-    const bool freeze = g < freeze_gap_ || g <= 0;
+    // The mesh follows while the body and the box that moves rigidly with it
+    // (pfcBodyStretch's rigidMargin) both stay freezeGap from the walls.
+    Foam::word rigidWhere;
+    const double rigid = stretch_->rigidGap(target, rigidWhere);
+    const bool freeze = g < freeze_gap_ || g <= 0 || rigid < freeze_gap_;
     if (freeze != was_frozen_) {
       if (freeze)
         Foam::Info << "pfcFluidFoam: the body is " << g << " m from the domain's " << where
-                   << " face, below freezeGap " << freeze_gap_ << " m: the mesh holds its pose" << Foam::endl;
+                   << " face and the box that moves rigidly with it (rigidMargin) " << rigid << " m from its "
+                   << rigidWhere << " face; below freezeGap " << freeze_gap_ << " m the mesh holds its pose"
+                   << Foam::endl;
       else
         Foam::Info << "pfcFluidFoam: the body is back above freezeGap: the mesh follows it again" << Foam::endl;
       was_frozen_ = freeze;

@@ -58,10 +58,21 @@ Foam::pfcBodyStretch::pfcBodyStretch
     patchID_(-1),
     domain_(points0_, true),
     body_(),
+    rigidMargin_(coeffDict().getOrDefault<scalar>("rigidMargin", 0)),
+    rigid_(),
     touchesLow_(false),
     touchesHigh_(false),
     displacement_(Zero)
-{}
+{
+    if (rigidMargin_ < 0)
+    {
+        FatalIOErrorInFunction(coeffDict())
+            << "pfcBodyStretchCoeffs: rigidMargin " << rigidMargin_
+            << " is negative; give the distance [m] around the body's box "
+            << "that moves rigidly with it (0: the body's box only)"
+            << exit(FatalIOError);
+    }
+}
 
 
 Foam::pfcBodyStretch* Foam::pfcBodyStretch::of(fvMesh& mesh)
@@ -91,11 +102,48 @@ void Foam::pfcBodyStretch::attach(const label patchID)
         touchesLow_[i] = body_.min()[i] - domain_.min()[i] <= tol;
         touchesHigh_[i] = domain_.max()[i] - body_.max()[i] <= tol;
     }
+    rigid_ = body_;
+    for (direction i = 0; i < 3; ++i)
+    {
+        if (movable(i))
+        {
+            rigid_.min()[i] -= rigidMargin_;
+            rigid_.max()[i] += rigidMargin_;
+        }
+    }
+    word where;
+    const scalar g = rigidGap(Zero, where);
+    if (g <= tol)
+    {
+        FatalIOErrorInFunction(coeffDict())
+            << "pfcBodyStretchCoeffs: rigidMargin " << rigidMargin_
+            << " m around the body patch "
+            << mesh().boundaryMesh()[patchID].name() << " reaches the domain's "
+            << where << " face at start; give a margin smaller than the "
+            << "body's distance to the walls" << exit(FatalIOError);
+    }
     displacement_ = Zero;
 }
 
 
 Foam::scalar Foam::pfcBodyStretch::gap(const vector& d, word& where) const
+{
+    return boxGap(body_, d, where);
+}
+
+
+Foam::scalar Foam::pfcBodyStretch::rigidGap(const vector& d, word& where) const
+{
+    return boxGap(rigid_, d, where);
+}
+
+
+Foam::scalar Foam::pfcBodyStretch::boxGap
+(
+    const boundBox& box,
+    const vector& d,
+    word& where
+) const
 {
     scalar smallest = GREAT;
     where = "none";
@@ -105,8 +153,8 @@ Foam::scalar Foam::pfcBodyStretch::gap(const vector& d, word& where) const
         {
             continue;
         }
-        const scalar low = body_.min()[i] + d[i] - domain_.min()[i];
-        const scalar high = domain_.max()[i] - body_.max()[i] - d[i];
+        const scalar low = box.min()[i] + d[i] - domain_.min()[i];
+        const scalar high = domain_.max()[i] - box.max()[i] - d[i];
         if (low < smallest)
         {
             smallest = low;
@@ -146,12 +194,12 @@ void Foam::pfcBodyStretch::setDisplacement(const vector& d)
         }
     }
     word where;
-    const scalar g = gap(d, where);
+    const scalar g = rigidGap(d, where);
     if (g <= 0)
     {
         FatalErrorInFunction
             << "pfcBodyStretch: a displacement " << d << " puts the body's "
-            << "box " << -g << " m beyond the domain's " << where
+            << "rigid box " << -g << " m beyond the domain's " << where
             << " face; the mesh would invert" << exit(FatalError);
     }
     displacement_ = d;
@@ -177,8 +225,8 @@ Foam::tmp<Foam::pointField> Foam::pfcBodyStretch::curPoints() const
             continue;
         }
         const scalar lo = domain_.min()[i];
-        const scalar a = body_.min()[i];
-        const scalar b = body_.max()[i];
+        const scalar a = rigid_.min()[i];
+        const scalar b = rigid_.max()[i];
         const scalar hi = domain_.max()[i];
         forAll(points, pointi)
         {

@@ -44,12 +44,23 @@ class pfcBodyStretch
     boundBox domain_;
     boundBox body_;
 
+    // The box that moves rigidly with the body: the body's box grown by
+    // rigidMargin (pfcBodyStretchCoeffs) along the directions it may move.
+    // A margin that holds the body-fitted cells around the body (an O-grid)
+    // keeps them undeformed: only the cells between this box and the walls
+    // stretch or squeeze, which on a Cartesian background stay orthogonal.
+    scalar rigidMargin_;
+    boundBox rigid_;
+
     // Per direction: the body box reaches the domain box's low/high face
     FixedList<bool, 3> touchesLow_;
     FixedList<bool, 3> touchesHigh_;
 
     // The body's current displacement from its reference position [m]
     vector displacement_;
+
+    // The distance of `box` displaced by d to the domain's faces (gap())
+    scalar boxGap(const boundBox& box, const vector& d, word& where) const;
 
     // Relative tolerance on the domain size for "touches" and for d = 0
     static constexpr scalar relativeTolerance_ = 1e-9;
@@ -93,6 +104,10 @@ public:
     //  box displaced by d and the domain's faces [m]; `where` names the face
     //  (e.g. "z min"). GREAT when no direction moves.
     scalar gap(const vector& d, word& where) const;
+
+    //- As gap(), for the box that moves rigidly (the body's box grown by
+    //  rigidMargin): the mesh can follow the body while this stays positive.
+    scalar rigidGap(const vector& d, word& where) const;
 
     //- The displacement of the next mesh update. A component along a
     //  direction that cannot move, or one that puts the body box on or

@@ -22,7 +22,7 @@ contact:                       # softened nylon (E about 3 GPa): the contact onl
   rolling_friction: 0.0
 lubrication:                   # below the fluid mesh's freezeGap (fluid/constant/couplingProperties)
   viscosity: 0.212               # the oil of E2 [Pa s]
-  below_gap: 0.00075           # [m]
+  below_gap: 0.0045            # [m] rigidMargin + freezeGap: where the fluid mesh stops following
   min_gap: 1.0e-5              # [m]
 output:
   trajectory: trajectory-E2.csv

@@ -31,8 +31,9 @@ A = 1.5 * R                # half size of the cube around the sphere [m]
 RADIAL_EXPANSION = 4.0     # O-grid: outermost / innermost radial cell
 GROWTH = 1.08              # outer blocks: largest ratio of neighbouring cells
 MAX_CELL = 2.0             # outer blocks: largest cell / cube-face cell
-ABOVE_CELL = 0.75          # cells above the sphere / cube-face cell: that region
+ABOVE_CELL = 0.3           # cells above the sphere / cube-face cell: that region
                            # is stretched in z by the mesh motion as the body falls
+                           # (3.8 times after the 60 mm fall to the terminal velocity)
 
 
 def geometric_ratio(length, first, n):
