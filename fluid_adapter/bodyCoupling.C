@@ -219,7 +219,7 @@ void BodyCoupling::move(int s, int n, double dt, Foam::volVectorField& U) {
       if (freeze)
         Foam::Info << "pfcFluidFoam: the body is " << g << " m from the domain's " << where
                    << " face and the box that moves rigidly with it (rigidMargin) " << rigid << " m from its "
-                   << rigidWhere << " face; below freezeGap " << freeze_gap_ << " m the mesh holds its pose"
+                   << rigidWhere << " face; below freezeGap " << freeze_gap_ << " m: the mesh holds its pose"
                    << Foam::endl;
       else
         Foam::Info << "pfcFluidFoam: the body is back above freezeGap: the mesh follows it again" << Foam::endl;

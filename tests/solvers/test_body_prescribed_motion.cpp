@@ -417,3 +417,51 @@ TEST(BodyPrescribedMotion, MotionAcrossASymmetryPlaneIsRefused) {
   EXPECT_NE(r.output.find("body_kinematics at sync point 0 moves the body"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("so the mesh cannot follow"), std::string::npos) << r.output;
 }
+
+// pfcBodyStretchCoeffs { rigidMargin M; }: the points within M of the body's
+// box (along the direction it moves) move rigidly with it; the points beyond
+// move less, towards the walls; a margin that reaches a wall at start is an
+// error naming the key.
+TEST(BodyPrescribedMotion, RigidMarginMovesTheCellsAroundTheBodyRigidly) {
+  const fs::path dir = copy_body_case("margin");
+  const double margin = 0.004;
+  std::ofstream(dir / "fluid/constant/dynamicMeshDict", std::ios::app)
+      << "pfcBodyStretchCoeffs { rigidMargin " << margin << "; }\n";
+  const auto r = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const double vz = -0.01, tol = 1e-12;
+  const auto reference = read_points(dir / "fluid/constant/polyMesh/points");
+  const auto meshes = moved_meshes(dir / "fluid");
+  ASSERT_GE(meshes.size(), 3u);
+  for (const auto& [t, folder] : meshes) {
+    const auto points = read_points(folder / "polyMesh/points");
+    ASSERT_EQ(points.size(), reference.size());
+    double rigid_error = 0;
+    std::size_t rigid = 0, outside_moved_less = 0, outside = 0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const double Z = reference[i].z, z = points[i].z;
+      if (std::abs(Z - kCentreZ) <= kHalfSide + margin + tol) {
+        ++rigid;
+        rigid_error = std::max(rigid_error, std::abs(z - (Z + vz * t)));
+      } else if (Z > tol && Z < kBoxHeight - tol) {
+        ++outside;
+        if (std::abs(z - Z) < std::abs(vz * t) - 1e-12) ++outside_moved_less;
+      }
+    }
+    std::printf("t = %g s: %zu points move rigidly (largest error %.3e m), %zu of %zu others move less\n", t, rigid,
+                rigid_error, outside_moved_less, outside);
+    EXPECT_GT(rigid, 5u * 5 * 9) << "more than the body's own points";
+    EXPECT_LT(rigid_error, 1e-9) << "t = " << t;
+    EXPECT_EQ(outside_moved_less, outside) << "t = " << t;
+  }
+  const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
+  EXPECT_LT(max_of(m.column("max_non_orthogonality")), 1e-3) << "the mesh stays Cartesian";
+
+  const fs::path wide = copy_body_case("margin-too-wide");
+  std::ofstream(wide / "fluid/constant/dynamicMeshDict", std::ios::app)
+      << "pfcBodyStretchCoeffs { rigidMargin 0.03; }\n";
+  const auto w = run_pfc(wide / "case.yaml");
+  EXPECT_NE(w.exit_code, 0);
+  EXPECT_NE(w.output.find("rigidMargin 0.03 m around the body patch body reaches the domain's z m"), std::string::npos)
+      << w.output;
+}
