@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -60,6 +62,17 @@ inline fs::path copy_case_inputs(const std::string& name, const std::string& tag
   for (const char* f : {"couplingProperties", "g", "transportProperties"})
     fs::copy_file(src / "fluid" / "constant" / f, dir / "fluid" / "constant" / f);
   return dir;
+}
+
+// The number captured by the first group of `pattern` in a check's output;
+// a failure of the test (and NaN) when the output does not have it.
+inline double number_after(const std::string& text, const std::string& pattern) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(pattern))) {
+    ADD_FAILURE() << "'" << pattern << "' not in the check's output:\n" << text;
+    return NAN;
+  }
+  return std::stod(m[1].str());
 }
 
 // A table of numbers read from a run's output, its columns found by the names of
@@ -190,6 +203,17 @@ inline PfcRun run_pfc(const fs::path& case_file) {
       std::string(PFC_BIN_DIR) + "/pfc run --no-progress " + case_file.string() + " > " + out.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out)};
+}
+
+// A case's `check` script in folder `dir` with arguments `args` (e.g. a case
+// file name); its report (stdout + stderr) is printed into the test's output.
+inline PfcRun run_check(const fs::path& dir, const std::string& args = "") {
+  const fs::path out = dir / "check.out";
+  const std::string cmd = "/usr/bin/python3 " + (dir / "check").string() + " " + args + " > " + out.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  PfcRun check{WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_file(out)};
+  std::printf("%s", check.output.c_str());
+  return check;
 }
 
 }  // namespace pfc::test

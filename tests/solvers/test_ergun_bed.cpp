@@ -13,37 +13,21 @@
 
 #include "solver_test_support.hpp"
 
-namespace {
-
 using namespace pfc::test;
-
-double number_after(const std::string& text, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(pattern))) {
-    ADD_FAILURE() << "'" << pattern << "' not in the check's output:\n" << text;
-    return NAN;
-  }
-  return std::stod(m[1].str());
-}
-
-}  // namespace
 
 TEST(ErgunBed, PressureDropFollowsErgunThenCarriesTheBed) {
   const fs::path dir = copy_case_inputs("ergun_bed", "run", {"case.yaml", "check"});
   const PfcRun run = run_pfc(dir / "case.yaml");
   ASSERT_EQ(run.exit_code, 0) << run.output;
 
-  const fs::path out = dir / "check.out";
-  const std::string cmd = "/usr/bin/python3 " + (dir / "check").string() + " > " + out.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  const std::string report = read_file(out);
-  std::printf("%s", report.c_str());
+  const PfcRun check = run_check(dir);
+  const std::string& report = check.output;
 
   const double below = number_after(report, R"(slip velocity, 10-window means .*; largest ([0-9.]+)%)");
   const double plateau = number_after(report, R"(= ([0-9.]+) x bed weight)");
   EXPECT_LE(below, 5.0) << "largest error of the pressure drop against Ergun below U_mf [%]";
   EXPECT_NEAR(plateau, 1.0, 0.03) << "pressure drop above U_mf over the bed's buoyant weight";
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << report;
+  EXPECT_EQ(check.exit_code, 0) << report;
   if (HasFailure())
     std::printf("[ergun_bed] the run is kept in %s\n", dir.c_str());
   else

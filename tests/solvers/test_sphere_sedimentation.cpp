@@ -14,20 +14,7 @@
 
 #include "solver_test_support.hpp"
 
-namespace {
-
 using namespace pfc::test;
-
-double number_after(const std::string& text, const std::string& pattern) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(pattern))) {
-    ADD_FAILURE() << "'" << pattern << "' not in the check's output:\n" << text;
-    return NAN;
-  }
-  return std::stod(m[1].str());
-}
-
-}  // namespace
 
 TEST(SphereSedimentation, ShortE4FallFollowsTheMeasuredVelocity) {
   const fs::path dir = copy_case("sphere_sedimentation", "short");
@@ -35,15 +22,11 @@ TEST(SphereSedimentation, ShortE4FallFollowsTheMeasuredVelocity) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("left out: no particles"), std::string::npos) << run.output;
 
-  const fs::path out = dir / "check.out";
-  const std::string cmd =
-      "/usr/bin/python3 " + (dir / "check").string() + " case-short.yaml > " + out.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  const std::string report = read_file(out);
-  std::printf("%s", report.c_str());
+  const PfcRun check = run_check(dir, "case-short.yaml");
+  const std::string& report = check.output;
   const double worst = number_after(report, R"(largest error ([-+0-9.]+)%)");
   EXPECT_LE(std::abs(worst), 10.0) << "largest velocity error against the measured E4 points [%]";
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << report;
+  EXPECT_EQ(check.exit_code, 0) << report;
   if (HasFailure())
     std::printf("[sphere_sedimentation] the run is kept in %s\n", dir.c_str());
   else
