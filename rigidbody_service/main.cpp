@@ -39,12 +39,6 @@ Wrench received(const pfc::client::Participant& p, const std::vector<std::string
   return pfc::rigidbody::wrench_from_field(view.f64(), view.count(), field, view.header->sync_point);
 }
 
-bool received_any(const pfc::client::Participant& p, const std::vector<std::string>& needs) {
-  for (const auto& f : needs)
-    if (p.has(f)) return true;
-  return false;
-}
-
 void send(pfc::client::Participant& p, const pfc::rigidbody::RigidState& s) {
   double row[BodyKinematics::width];
   row[BodyKinematics::x] = s.x.x();
@@ -158,7 +152,7 @@ int main(int argc, char** argv) {
       // balanced, the initial velocities kept.
       if (fluid_coupled && !participant->has(BodyTraction::name)) fluid.force = -config.mass.mass * config.gravity;
       const Wrench dem = received(*participant, needs, ContactForces::name);
-      if (received_any(*participant, needs)) guard.check(w.index, body.received_acceleration(fluid, dem));
+      if (fluid_coupled) guard.check(w.index, body.fluid_acceleration(fluid));
       body.advance(w.length, w.substeps, fluid, dem);
       participant->heartbeat();
       if (sends) send(*participant, body.shape_state());

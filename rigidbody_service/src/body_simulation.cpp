@@ -131,9 +131,9 @@ TrajectoryRow BodySimulation::row() const {
   return r;
 }
 
-Vector3d BodySimulation::received_acceleration(const Wrench& fluid, const Wrench& dem) const {
+Vector3d BodySimulation::fluid_acceleration(const Wrench& fluid) const {
   const Matrix3d p = config_.constraint.translation_projector();
-  return p * ((fluid.force + dem.force) / config_.mass.mass + config_.gravity);
+  return p * (fluid.force / config_.mass.mass + config_.gravity);
 }
 
 }  // namespace pfc::rigidbody

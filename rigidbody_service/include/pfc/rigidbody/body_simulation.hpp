@@ -26,9 +26,11 @@ class BodySimulation {
   RigidState shape_state() const;
   // The row for the interval advance() just did.
   TrajectoryRow row() const;
-  // The acceleration received forces `fluid` and `dem` and gravity give (the
-  // guard's quantity), constraint applied.
-  Vector3d received_acceleration(const Wrench& fluid, const Wrench& dem) const;
+  // The acceleration the fluid traction and gravity give, constraint applied:
+  // the guard's quantity. DEM contact forces are left out: they are not part
+  // of the added-mass instability, and the impacts of particles make them
+  // change sign from window to window on their own.
+  Vector3d fluid_acceleration(const Wrench& fluid) const;
   std::uint64_t contact_steps() const { return contact_steps_; }
 
  private:

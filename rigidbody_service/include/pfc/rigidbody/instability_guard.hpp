@@ -3,9 +3,9 @@
 // a body light against the fluid, the fluid's added mass makes the explicit
 // exchange of one window unstable: the acceleration the fluid gives the body
 // flips sign from window to window with a growing amplitude. The guard looks
-// at the acceleration from the received forces (fluid traction plus DEM
-// contact forces, with gravity; wall contact is not part of it) per window,
-// and fails when
+// at the acceleration the fluid traction and gravity give per window (DEM
+// contact and wall contact are not part of it: particle impacts flip the sign
+// of the contact force without any instability), and fails when
 //   - it has flipped sign with a growing magnitude `oscillation_windows`
 //     windows in a row (above a floor of 1e-3 of the largest allowed), or
 //   - its magnitude exceeds `max_acceleration`.
