@@ -106,6 +106,8 @@ void Liggghts::run(long long steps) {
   as_lammps(lmp_)->input->one(command.c_str());
 }
 
+void Liggghts::command(const std::string& line) { as_lammps(lmp_)->input->one(line.c_str()); }
+
 void Liggghts::delete_particles(const std::vector<int>& tags) {
   if (tags.empty()) return;
   auto* lmp = as_lammps(lmp_);

@@ -85,6 +85,12 @@ class Liggghts {
   // ... compress no`: the other particles keep their tags). Unknown tags are skipped.
   void delete_particles(const std::vector<int>& tags);
 
+  // One input line, as if in the script (LIGGGHTS stops the process on an error).
+  void command(const std::string& line);
+  // The LAMMPS_NS::LAMMPS instance, for the parts of pfc-liggghts that reach
+  // into LIGGGHTS' classes (body_wall_mesh.cpp).
+  void* instance() const { return lmp_; }
+
  private:
   LiggghtsOptions options_;
   void* lmp_ = nullptr;  // LAMMPS_NS::LAMMPS*

@@ -1,6 +1,7 @@
 #include "script_check.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cstring>
@@ -242,6 +243,58 @@ void check_script(const std::string& path, const ScriptCheckOptions& options) {
                                     problems.size(), problems.size() == 1 ? "" : "s");
   for (const auto& p : problems) message += "\n  " + p;
   throw UserError(message);
+}
+
+BodyMeshCommand find_body_mesh(const std::string& path, const std::string& name) {
+  const auto commands = read_script(path);
+  const std::string example = fmt::format(
+      "`fix {} all mesh/surface/stress file body.stl type 1 reference_point X Y Z` (X Y Z: the body's centre of "
+      "mass at the start)",
+      name);
+  const ScriptCommand* fix = nullptr;
+  std::vector<std::string> meshes;
+  for (const auto& c : commands) {
+    if (c.words.size() < 4 || c.words[0] != "fix") continue;
+    if (c.words[1] == name) fix = &c;  // the last definition is the one that counts
+    if (c.words[3].rfind("mesh/surface", 0) == 0) meshes.push_back(c.words[1]);
+  }
+  const std::string others = meshes.empty() ? std::string("it has no mesh fix")
+                                            : fmt::format("its mesh fixes are {}", fmt::join(meshes, ", "));
+  if (!fix)
+    throw UserError(fmt::format(
+        "the LIGGGHTS script {} has no fix `{}`, the body's wall mesh that --body-mesh {} names ({}): add {} and a "
+        "`fix ... wall/gran ... mesh n_meshes 1 meshes {}` for the particles' contacts with it, or name another "
+        "mesh with --body-mesh in the participant's args in the case file",
+        path, name, name, others, example, name));
+  if (fix->words[3] != "mesh/surface/stress")
+    throw UserError(fmt::format(
+        "{}: `{}` is a {} fix, but the body's wall mesh (--body-mesh {}) must be a mesh/surface/stress (it sums the "
+        "particles' force and torque on the mesh): change the line to {}",
+        where(*fix), fix->text(), fix->words[3], name, example));
+  BodyMeshCommand out{where(*fix), fix->text(), {}};
+  bool reference_point = false;
+  for (std::size_t i = 4; i < fix->words.size(); ++i) {
+    if (fix->words[i] == "file" && i + 1 < fix->words.size()) out.stl = fix->words[i + 1];
+    if (fix->words[i] == "reference_point" && i + 3 < fix->words.size()) reference_point = true;
+  }
+  if (!reference_point)
+    throw UserError(fmt::format(
+        "{}: `{}` has no reference_point: add `reference_point X Y Z` with the body's centre of mass at the start; "
+        "LIGGGHTS takes the torque on the mesh about it and pfc-liggghts moves the body about it",
+        where(*fix), fix->text()));
+  bool touched = false;
+  for (const auto& c : commands) {
+    if (c.words.size() < 4 || c.words[0] != "fix" || c.words[3] != "wall/gran") continue;
+    const auto meshes_at = std::find(c.words.begin(), c.words.end(), "meshes");
+    if (meshes_at != c.words.end() && std::find(meshes_at, c.words.end(), name) != c.words.end()) touched = true;
+  }
+  if (!touched)
+    throw UserError(fmt::format(
+        "the LIGGGHTS script {} has no `fix ... wall/gran` with the mesh `{}` ({}): the particles would pass "
+        "through the body. Add, after that line, `fix {}_wall all wall/gran model hertz tangential history mesh "
+        "n_meshes 1 meshes {}` (the contact model of your particles)",
+        path, name, out.where, name, name));
+  return out;
 }
 
 }  // namespace pfc::dem

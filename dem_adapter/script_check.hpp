@@ -34,6 +34,18 @@ struct ScriptCheckOptions {
   int substeps = 0;  // DEM steps per window, when known (for the suggested couple_every)
 };
 
+// The body's wall mesh that --body-mesh NAME names: `fix NAME group
+// mesh/surface/stress file X.stl ... reference_point X Y Z`, and a `fix ...
+// wall/gran ... meshes ... NAME ...` that lets the particles touch it.
+struct BodyMeshCommand {
+  std::string where;  // file:line
+  std::string text;   // the command
+  std::string stl;    // the value of its `file` keyword
+};
+// Throws pfc::UserError naming the script, what is missing and the line to
+// write: no such fix, another style, no reference_point, no wall/gran using it.
+BodyMeshCommand find_body_mesh(const std::string& path, const std::string& name);
+
 // Throws pfc::UserError listing every problem, one line each, naming the script,
 // what is missing or wrong and the exact line to add or change.
 void check_script(const std::string& path, const ScriptCheckOptions& options);
