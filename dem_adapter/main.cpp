@@ -6,11 +6,15 @@
 //   3. gathers x, v, radius and density by tag and sends particle_state [N, 9],
 //      after checking that no particle was lost (particle_ledger.hpp) or blew up
 //      (blowup_guard.hpp).
+// With --body-mesh NAME, the body is the wall mesh NAME of the script: moved to
+// the received body_kinematics each window, and the particles' force on it sent
+// as contact_forces (body_coupling.hpp).
 // What the script must contain and what is exchanged: docs/dem-adapter.md.
 #include <fmt/format.h>
 #include <mpi.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +24,8 @@
 #include <optional>
 
 #include "blowup_guard.hpp"
+#include "body_coupling.hpp"
+#include "body_wall_mesh.hpp"
 #include "liggghts_session.hpp"
 #include "particle_ledger.hpp"
 #include "pfc/client/participant.hpp"
@@ -37,6 +43,8 @@ using pfc::dem::Coupling;
 using pfc::dem::Liggghts;
 using pfc::dem::TagArray;
 using pfc::dem::WindowTimings;
+using pfc::protocol::fields::BodyKinematics;
+using pfc::protocol::fields::ContactForces;
 using pfc::protocol::fields::ParticleDragImplicit;
 using pfc::protocol::fields::ParticleForces;
 using pfc::protocol::fields::ParticleRemovals;
@@ -56,7 +64,8 @@ struct ExitReport {
   std::optional<pfc::client::ConnectOptions> connect;  // set when started by `pfc run`
   std::vector<std::string> offers, needs;
   std::string log_file, screen_file;
-  std::string activity;  // what LIGGGHTS is doing, for the message
+  std::string activity;        // what LIGGGHTS is doing, for the message
+  std::string body_mesh_lost;  // with --body-mesh: what to do when LIGGGHTS loses mesh elements
 };
 // LIGGGHTS is at work: an exit now is its error stop. Plain globals, readable
 // from the MPI hooks at any time, even while statics are destroyed.
@@ -130,8 +139,11 @@ void report_liggghts_stop() {
   std::error_code ec;
   std::string files = fs::absolute(r.log_file, ec).string();
   if (r.screen_file != "-" && r.screen_file != "/dev/null") files += " and " + fs::absolute(r.screen_file, ec).string();
-  report_failure(fmt::format("LIGGGHTS stopped with an error {}: {}; see its output in {}", r.activity,
-                             error.empty() ? std::string("(it wrote no ERROR line)") : error, files));
+  // LIGGGHTS' own words for a mesh reaching the box's faces do not name the remedy.
+  const bool mesh_lost = !r.body_mesh_lost.empty() && error.find("elements have been lost") != std::string::npos;
+  report_failure(fmt::format("LIGGGHTS stopped with an error {}: {}; {}see its output in {}", r.activity,
+                             error.empty() ? std::string("(it wrote no ERROR line)") : error,
+                             mesh_lost ? r.body_mesh_lost + "; " : std::string(), files));
 }
 
 // LIGGGHTS' Error::all ends the process with exit(1) (after MPI_Finalize). Its
@@ -146,17 +158,50 @@ void on_exit() {
   }
 }
 
-// The DEM substeps per window from the case file, for the lines the script check
-// suggests; 0 when unknown.
-int substeps_from_case(const std::optional<pfc::client::ConnectOptions>& connect) {
-  if (!connect || connect->case_file.empty()) return 0;
+// This participant's entry in the case file: its substeps per window (for the
+// lines the script check suggests; 0 when unknown) and what it offers and needs.
+struct CaseEntry {
+  bool found = false;
+  int substeps = 0;
+  std::vector<std::string> offers, needs;
+  bool offers_field(const char* f) const { return std::find(offers.begin(), offers.end(), f) != offers.end(); }
+  bool needs_field(const char* f) const { return std::find(needs.begin(), needs.end(), f) != needs.end(); }
+};
+CaseEntry case_entry(const std::optional<pfc::client::ConnectOptions>& connect) {
+  CaseEntry entry;
+  if (!connect || connect->case_file.empty()) return entry;
   try {
     const std::string bin = fs::read_symlink("/proc/self/exe").parent_path().string();
     const pfc::CaseConfig config = pfc::load_case(connect->case_file, {{"pfc_bin", bin}});
-    if (const auto* me = config.find_participant(connect->participant)) return me->substeps;
+    if (const auto* me = config.find_participant(connect->participant))
+      entry = {true, me->substeps, me->offers, me->needs};
   } catch (const std::exception&) {
   }
-  return 0;
+  return entry;
+}
+
+// The body's fields follow the case file: the mesh moves if the participant
+// needs body_kinematics, and contact_forces go out if it offers them. Without
+// the fluid's particle_forces in its needs, a DEM with a body has no fluid.
+void body_fields(const CaseEntry& entry, const std::string& body_mesh, const std::string& case_file,
+                 const std::string& participant, std::vector<std::string>& offers, std::vector<std::string>& needs) {
+  const bool kinematics = entry.needs_field(BodyKinematics::name);
+  const bool forces = entry.offers_field(ContactForces::name);
+  if (body_mesh.empty()) {
+    if (!kinematics && !forces) return;
+    // Connects as the case file says, to report this.
+    offers = entry.offers;
+    needs = entry.needs;
+    throw UserError(fmt::format(
+        "{}: participant '{}' {} {}, but pfc-liggghts has no body mesh: add `--body-mesh NAME` to its args, NAME "
+        "the `fix NAME all mesh/surface/stress ...` of the body in the LIGGGHTS script",
+        case_file, participant, kinematics ? "needs" : "offers",
+        kinematics ? BodyKinematics::name : ContactForces::name));
+  }
+  if (!entry.found) return;
+  if (!entry.needs_field(ParticleForces::name)) needs.clear();
+  if (kinematics) needs.push_back(BodyKinematics::name);
+  if (forces) offers.push_back(ContactForces::name);
 }
 
 const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
@@ -165,7 +210,8 @@ class DemAdapter {
  public:
   DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling, bool remove_outside,
              const pfc::client::ConnectOptions& connect, double chunk_seconds, const std::string& timings_file,
-             pfc::dem::LostParticles lost_particles, double max_speed)
+             pfc::dem::LostParticles lost_particles, double max_speed, pfc::dem::BodyWallMesh* body_mesh,
+             pfc::dem::BodyCoupling* body)
       : p_(participant),
         lmp_(lmp),
         script_(script),
@@ -173,6 +219,10 @@ class DemAdapter {
         coupling_(coupling),
         timings_file_(timings_file),
         remove_outside_(remove_outside),
+        fluid_(std::find(exit_report().needs.begin(), exit_report().needs.end(), ParticleForces::name) !=
+               exit_report().needs.end()),
+        body_mesh_(body_mesh),
+        body_(body),
         ledger_({p_.name(), script, lmp.box(), p_.welcome().window}, lost_particles),
         guard_({p_.name(), implicit() ? "implicit" : "explicit", lmp.box(), p_.welcome().window, lmp.timestep()},
                max_speed) {
@@ -226,9 +276,11 @@ class DemAdapter {
       auto t0 = Clock::now();
       if (windows_ == 0) start_ledger(w);
       apply_received(w);
+      if (body_) body_->start_window(p_, w);
       t.seconds_adapter += seconds_since(t0);
       run_substeps(w.substeps, t);
       t0 = Clock::now();
+      if (body_) send_contact_forces(w);
       gather_state(w);
       guard_.check(sent_rows(), w.index, w.time);
       ledger_.update(sent_rows(), w.index, w.time);
@@ -250,6 +302,9 @@ class DemAdapter {
         "%.3f s in all: %.3f s in LIGGGHTS runs (%llu of them), %.3f s applying and gathering particle data\n",
         p_.name().c_str(), static_cast<unsigned long long>(windows_), steps_, sent_tags_.size(), lmp_.max_tag(),
         seconds_since(started), run_seconds_, static_cast<unsigned long long>(runs_), adapter_seconds_);
+    if (body_ && body_mesh_)
+      std::printf("pfc-liggghts '%s': body mesh %s: largest offset from the body's pose at a window's end %.3g m\n",
+                  p_.name().c_str(), body_mesh_->context().fix.c_str(), body_->largest_offset());
   }
 
  private:
@@ -261,6 +316,11 @@ class DemAdapter {
     pfc::client::Window at_start = first;
     at_start.length = 0;
     gather_state(at_start);
+    if (body_mesh_ && !body_mesh_->check_no_particle_inside(sent_rows()))
+      std::printf(
+          "pfc-liggghts '%s': the body mesh %s is not closed: whether particles start inside it is not "
+          "checked\n",
+          p_.name().c_str(), body_mesh_->context().fix.c_str());
     ledger_.start(sent_rows());
     sent_tags_.clear();
     state_.clear();
@@ -323,7 +383,7 @@ class DemAdapter {
   void apply_received(const pfc::client::Window& w) {
     // The data of one window is applied once: an older message still in the
     // inbox belongs to an older particle_state.
-    if (p_.has(ParticleForces::name)) {
+    if (fluid_ && p_.has(ParticleForces::name)) {
       const auto view = p_.read(ParticleForces::name);
       if (view.header->sync_point != applied_forces_) {
         const double* f = checked_rows<ParticleForces>(view, w);
@@ -331,7 +391,7 @@ class DemAdapter {
         applied_forces_ = view.header->sync_point;
       }
     }
-    if (implicit() && p_.has(ParticleDragImplicit::name)) {
+    if (fluid_ && implicit() && p_.has(ParticleDragImplicit::name)) {
       const auto view = p_.read(ParticleDragImplicit::name);
       if (view.header->sync_point != applied_implicit_) {
         const double* d = checked_rows<ParticleDragImplicit>(view, w);
@@ -340,7 +400,7 @@ class DemAdapter {
         applied_implicit_ = view.header->sync_point;
       }
     }
-    if (remove_outside_ && p_.has(ParticleRemovals::name)) {
+    if (fluid_ && remove_outside_ && p_.has(ParticleRemovals::name)) {
       const auto view = p_.read(ParticleRemovals::name);
       if (view.header->sync_point != applied_removals_) {
         remove_particles(view, w);
@@ -381,8 +441,37 @@ class DemAdapter {
     std::fflush(stdout);
   }
 
-  // The window's DEM steps, in chunks short enough for a heartbeat in between.
+  // The particles' mean force and torque on the body over the window's steps.
+  void send_contact_forces(const pfc::client::Window& w) {
+    const auto mean = body_->finish_window(w);
+    if (!body_->sends_forces()) return;
+    for (std::size_t c = 0; c < ContactForces::width; ++c)
+      if (!std::isfinite(mean[c]))
+        throw UserError(fmt::format(
+            "participant '{}': contact_forces to send at sync point {} (t = {:.9g} s) holds {} in {}: LIGGGHTS "
+            "diverged: check the DEM timestep {:.6g} s against the contact stiffness",
+            p_.name(), w.index, w.time, kind_of(mean[c]), ContactForces::columns[c], lmp_.timestep()));
+    p_.write(ContactForces::name, mean.data(), ContactForces::width);
+  }
+
+  // The window's DEM steps, in chunks short enough for a heartbeat in between;
+  // one step at a time when the body's force is summed at every step.
   void run_substeps(int substeps, WindowTimings& t) {
+    if (body_ && body_->per_step()) {
+      const auto t0 = Clock::now();
+      for (int s = 0; s < substeps; ++s) {
+        lmp_.run(1);
+        body_->after_step();
+        p_.heartbeat();
+      }
+      const double seconds = seconds_since(t0);
+      run_seconds_ += seconds;
+      t.seconds_liggghts += seconds;
+      t.dem_steps += substeps;
+      runs_ += static_cast<std::uint64_t>(substeps);
+      steps_ += substeps;
+      return;
+    }
     long long left = substeps;
     if (chunk_ <= 0) chunk_ = std::min<long long>(substeps, 10);  // the first chunk measures the speed
     while (left > 0) {
@@ -455,7 +544,10 @@ class DemAdapter {
   std::string case_file_;
   Coupling coupling_;
   pfc::dem::WindowTimingsFile timings_file_;
-  bool remove_outside_ = false;  // --remove-outside: needs particle_removals
+  bool remove_outside_ = false;                  // --remove-outside: needs particle_removals
+  bool fluid_ = true;                            // needs particle_forces (a DEM with a body may have no fluid)
+  pfc::dem::BodyWallMesh* body_mesh_ = nullptr;  // --body-mesh
+  pfc::dem::BodyCoupling* body_ = nullptr;
   std::uint64_t removed_ = 0;
   double chunk_seconds_ = 1;
   long long chunk_ = 0;
@@ -500,6 +592,7 @@ int main(int argc, char** argv) {
   bool remove_outside = false;
   double chunk_seconds = 0, max_speed = 0;
   std::string lost_particles = "stop";
+  std::string body_mesh_name, body_pose_file = "pfc-liggghts-body.csv";
   app.add_option("--script", script, "LIGGGHTS input script (relative to the working directory)")->required();
   app.add_option("--coupling", coupling_name,
                  "explicit: the fluid sends particle_forces, applied by fix couple/cfd/force; implicit: it also sends "
@@ -527,6 +620,13 @@ int main(int argc, char** argv) {
                  "particle speed [m/s] above which the run stops as an unstable coupling (default: the DEM box's "
                  "largest extent per coupling window)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--body-mesh", body_mesh_name,
+                 "the body's wall mesh: NAME of a `fix NAME all mesh/surface/stress file X.stl ... reference_point X Y "
+                 "Z` in the script; moved to the body's pose each window if the participant needs body_kinematics, "
+                 "the particles' force on it sent if it offers contact_forces");
+  app.add_option("--body-pose-file", body_pose_file,
+                 "CSV of the body mesh's pose and the force sent, one row per window (default "
+                 "pfc-liggghts-body.csv in the working directory; none: no file)");
   app.add_flag("--check", check_only,
                "only check the script and run it up to the first coupling window, without connecting to a coupler");
   try {
@@ -549,7 +649,25 @@ int main(int argc, char** argv) {
   try {
     if (!check_only && std::getenv("PFC_PARTICIPANT")) report.connect = pfc::client::ConnectOptions::from_environment();
     // 1. The script's text, before any LAMMPS object exists.
-    pfc::dem::check_script(script, {coupling, substeps_from_case(report.connect)});
+    const CaseEntry entry = case_entry(report.connect);
+    // The fields first: a report of what follows connects with them.
+    if (report.connect)
+      body_fields(entry, body_mesh_name, report.connect->case_file, report.connect->participant, report.offers,
+                  report.needs);
+    pfc::dem::check_script(script, {coupling, entry.substeps});
+    std::optional<pfc::dem::BodyMeshCommand> body_command;
+    if (!body_mesh_name.empty()) {
+      body_command = pfc::dem::find_body_mesh(script, body_mesh_name);
+      report.body_mesh_lost = fmt::format(
+          "the body mesh `{}` ({}, file {}) reached a face of the simulation box or beyond it, where LIGGGHTS loses "
+          "mesh elements: make the box larger (the region of create_box in {}) or the mesh smaller, so that it "
+          "lies inside the box with a margin wherever the body goes",
+          body_mesh_name, body_command->where, body_command->stl, script);
+    }
+    const bool body_moves =
+        std::find(report.needs.begin(), report.needs.end(), BodyKinematics::name) != report.needs.end();
+    const bool body_forces =
+        std::find(report.offers.begin(), report.offers.end(), ContactForces::name) != report.offers.end();
     if (!check_only && !report.connect)
       throw UserError(
           fmt::format("the script {} passed the checks, but PFC_PARTICIPANT is not set: pfc-liggghts is a "
@@ -563,6 +681,11 @@ int main(int argc, char** argv) {
     report.activity = "while running the script " + script;
     g_liggghts_running = true;
     Liggghts lmp({script, log_file, screen});
+    std::optional<pfc::dem::BodyWallMesh> body_mesh;
+    if (body_command)
+      body_mesh.emplace(lmp,
+                        pfc::dem::BodyWallMesh::Context{report.connect ? report.connect->participant : "dem", script,
+                                                        body_mesh_name, body_command->where, body_command->stl});
     if (check_only) {
       std::printf("pfc-liggghts: %s is ready for coupling (%s): DEM timestep %.9g s, %lld particles (max tag %d)\n",
                   script.c_str(), coupling_name.c_str(), lmp.timestep(), lmp.natoms(), lmp.max_tag());
@@ -573,10 +696,15 @@ int main(int argc, char** argv) {
     // 3. Connect, check the timestep against the window, couple.
     report.activity = "while connecting";
     report.participant = std::make_unique<Participant>(kRole, report.offers, report.needs, *report.connect);
+    std::optional<pfc::dem::BodyCoupling> body;
+    if (body_mesh)
+      body.emplace(*body_mesh, pfc::dem::BodyCoupling::Options{
+                                   body_moves, body_forces, body_pose_file == "none" ? std::string() : body_pose_file,
+                                   report.participant->welcome().substeps, lmp.timestep()});
     DemAdapter adapter(*report.participant, lmp, script, coupling, remove_outside, *report.connect, chunk_seconds,
                        timings_file == "none" ? std::string() : timings_file,
                        lost_particles == "warn" ? pfc::dem::LostParticles::warn : pfc::dem::LostParticles::stop,
-                       max_speed);
+                       max_speed, body_mesh ? &*body_mesh : nullptr, body ? &*body : nullptr);
     adapter.check_timestep();
     adapter.run();
     g_liggghts_running = false;
