@@ -275,8 +275,10 @@ TEST_F(DemBodyMesh, MeshFollowsAPrescribedPathWithRotationFor1e4WindowsToRoundOf
 // ---------------------------------------------------------------------------
 // Force: 16 spheres (d 2 mm, 2500 kg/m3) in one layer on a plate, settled in
 // the script; the plate holds still for 30 windows, then accelerates upward at
-// a = 5 m/s2 (z = z0 + a/2 (t - 0.03)^2).
-constexpr double kRadius = 0.001, kDensity = 2500, kG = 9.81, kA = 5.0, kT1 = 0.03;
+// a = 5 m/s2 (z = z0 + a/2 (t - 0.03)^2). The layer's centre lies kOffset in x
+// from the plate's centre of mass: each sphere presses equally, so the torque
+// about the centre of mass is Ty = kOffset |Fz|.
+constexpr double kRadius = 0.001, kDensity = 2500, kG = 9.81, kA = 5.0, kT1 = 0.03, kOffset = 0.0015;
 
 std::string resting_particles(double top, int settle_steps) {
   std::ostringstream s;
@@ -285,8 +287,8 @@ std::string resting_particles(double top, int settle_steps) {
   int n = 0;
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) {
-      s << "create_atoms 1 single " << 0.0455 + 0.003 * i << " " << 0.0455 + 0.003 * j << " " << top + kRadius + 2e-5
-        << " units box\n";
+      s << "create_atoms 1 single " << 0.0455 + kOffset + 0.003 * i << " " << 0.0455 + 0.003 * j << " "
+        << top + kRadius + 2e-5 << " units box\n";
       ++n;
     }
   s << "set group all diameter " << 2 * kRadius << " density " << kDensity << "\n";
@@ -330,6 +332,11 @@ void expect_window_averaged_force(const std::string& name, int settle_steps) {
     if (t_end > kT1 + 0.01) worst_moving = std::max(worst_moving, std::abs(fz / (-m * (kG + kA)) - 1));
     EXPECT_NEAR(row[pose.col("Fx")], 0, 1e-6 * m * kG);
     EXPECT_NEAR(row[pose.col("Fy")], 0, 1e-6 * m * kG);
+    if (t_end > 0.005) {
+      EXPECT_NEAR(row[pose.col("Ty")], -kOffset * fz, 1e-3 * kOffset * m * kG) << "window ending at " << t_end;
+      EXPECT_NEAR(row[pose.col("Tx")], 0, 1e-6 * kOffset * m * kG);
+      EXPECT_NEAR(row[pose.col("Tz")], 0, 1e-6 * kOffset * m * kG);
+    }
   }
   std::printf(
       "[ force    ] %s: m g = %.6g N: largest error of the window mean at rest %.3g%%, accelerating at %g m/s2 %.3g%% "
