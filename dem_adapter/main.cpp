@@ -668,6 +668,12 @@ int main(int argc, char** argv) {
         std::find(report.needs.begin(), report.needs.end(), BodyKinematics::name) != report.needs.end();
     const bool body_forces =
         std::find(report.offers.begin(), report.offers.end(), ContactForces::name) != report.offers.end();
+    if (body_moves && body_command && !body_command->mover.empty())
+      throw UserError(fmt::format(
+          "{}: the script moves the body mesh `{}` itself, but participant '{}' needs {} (the mesh follows the body): "
+          "remove that move/mesh fix, or {} from the participant's needs in the case file for a mesh the script moves",
+          body_command->mover, body_mesh_name, report.connect->participant, BodyKinematics::name,
+          BodyKinematics::name));
     if (!check_only && !report.connect)
       throw UserError(
           fmt::format("the script {} passed the checks, but PFC_PARTICIPANT is not set: pfc-liggghts is a "

@@ -284,6 +284,9 @@ BodyMeshCommand find_body_mesh(const std::string& path, const std::string& name)
         where(*fix), fix->text()));
   bool touched = false;
   for (const auto& c : commands) {
+    if (c.words.size() >= 6 && c.words[0] == "fix" && c.words[3] == "move/mesh" && c.words[4] == "mesh" &&
+        c.words[5] == name && out.mover.empty())
+      out.mover = fmt::format("{} (`{}`)", where(c), c.text());
     if (c.words.size() < 4 || c.words[0] != "fix" || c.words[3] != "wall/gran") continue;
     const auto meshes_at = std::find(c.words.begin(), c.words.end(), "meshes");
     if (meshes_at != c.words.end() && std::find(meshes_at, c.words.end(), name) != c.words.end()) touched = true;

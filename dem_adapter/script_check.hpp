@@ -41,6 +41,7 @@ struct BodyMeshCommand {
   std::string where;  // file:line
   std::string text;   // the command
   std::string stl;    // the value of its `file` keyword
+  std::string mover;  // file:line of a `fix ... move/mesh mesh NAME` of the script's own; "" if none
 };
 // Throws pfc::UserError naming the script, what is missing and the line to
 // write: no such fix, another style, no reference_point, no wall/gran using it.

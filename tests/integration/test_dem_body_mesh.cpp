@@ -454,6 +454,15 @@ TEST_F(DemBodyMesh, MeshOnABoxFaceIsRefused) {
   expect_in(r.output, "spans x = 0.045 to 0.055 m, on a face of the simulation box (0 to 0.055 m)");
 }
 
+TEST_F(DemBodyMesh, MeshThatTheScriptMovesItselfIsRefused) {
+  auto c = bad_case("own-mover");
+  c.script = script(c.dem_dt, 100, {0.05, 0.05, 0.05}, "fix own all move/mesh mesh body linear 0 0 0.01\n");
+  const auto r = run_bad(c);
+  expect_in(r.output,
+            "in.liggghts:21 (`fix own all move/mesh mesh body linear 0 0 0.01`): the script moves the body "
+            "mesh `body` itself, but participant 'dem' needs body_kinematics");
+}
+
 TEST_F(DemBodyMesh, BodyKinematicsWithoutABodyMeshIsRefused) {
   auto c = bad_case("no-option");
   c.dem_args = "--lost-particles, stop";
