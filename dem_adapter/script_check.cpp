@@ -271,7 +271,7 @@ BodyMeshCommand find_body_mesh(const std::string& path, const std::string& name)
         "{}: `{}` is a {} fix, but the body's wall mesh (--body-mesh {}) must be a mesh/surface/stress (it sums the "
         "particles' force and torque on the mesh): change the line to {}",
         where(*fix), fix->text(), fix->words[3], name, example));
-  BodyMeshCommand out{where(*fix), fix->text(), {}};
+  BodyMeshCommand out{where(*fix), fix->text(), {}, {}};
   bool reference_point = false;
   for (std::size_t i = 4; i < fix->words.size(); ++i) {
     if (fix->words[i] == "file" && i + 1 < fix->words.size()) out.stl = fix->words[i + 1];
