@@ -1,0 +1,207 @@
+#!/usr/bin/python3
+"""Writes the blockMeshDict of the pseudo-2D bed with an immersed tube (paper
+section 3.3): the bed [0, W] x [0, DEPTH] x [0, H] (x width, y depth, z up),
+the tube a cylinder of radius R along y through the whole depth, centred at
+(XC, ZC) in the x-z plane.
+
+Layout in the x-z plane: a square of half size A around the tube, split at
+its middle lines, so a 4 x 4 arrangement of blocks with x split at
+0, XC - A, XC, XC + A, W and z at 0, ZC - A, ZC, ZC + A, H. The twelve outer
+blocks are Cartesian. The four central ones are replaced by an O-grid of
+eight blocks between the tube's circle (edges as arcs) and the square's half
+faces: tangentially as many cells as the Cartesian block beside that half
+face, radially N_RADIAL cells growing geometrically from FIRST_CELL at the
+tube. The two radial edges of an O-grid block differ in length (mid-face
+and corner), so each gets its own grading for the same first cell. Every
+block is extruded over the depth with N_DEPTH cells.
+
+Why this shape: pfcFluidFoam's moving-body mesh (pfcBodyStretch,
+docs/moving-body-mesh.md) moves the tube's box grown by `rigidMargin` rigidly
+and stretches the cells between it and the walls per coordinate. With
+rigidMargin = A - R the rigid box is the square, so the O-grid moves undeformed
+and only the Cartesian blocks, which stay orthogonal, squeeze or stretch.
+
+Patches: inlet (z = 0), outlet (z = H), sideWalls (x = 0 and W), frontBack
+(y = 0 and DEPTH), tube (the cylinder).
+
+Usage: make_blockmesh.py [--out FILE]   (default: fluid/system/blockMeshDict
+next to this folder)"""
+import argparse
+import math
+import pathlib
+
+W, DEPTH, H = 0.088, 0.010, 0.200      # bed width (x), depth (y), height (z) [m]
+XC, ZC, R = 0.044, 0.060, 0.012        # tube centre (x, z) and radius [m]
+A = 0.016                              # half size of the square around the tube (4/3 R) [m]
+N_HALF = 5                             # cells along a half face of the square (3.2 mm)
+N_SIDE = 8                             # cells across the side blocks, 28 mm (3.5 mm)
+N_BELOW = 12                           # cells below the square, 44 mm (3.67 mm)
+N_ABOVE = 35                           # cells above the square, 124 mm (3.54 mm)
+N_DEPTH = 3                            # cells over the 10 mm depth (3.33 mm), as cases/fluidized_bed
+N_RADIAL = 12                          # O-grid cells from the tube to the square
+FIRST_CELL = 1.2e-4                    # radial size of the cells on the tube [m] (d_p / 10)
+
+
+def geometric_ratio(length, first, n):
+    """Ratio r of n cells growing geometrically from `first` to fill `length`."""
+    lo, hi = 1.0, 10.0
+    if first * n >= length:
+        raise ValueError(f"{n} cells of at least {first} m do not fit in {length} m")
+    for _ in range(200):
+        r = 0.5 * (lo + hi)
+        total = first * (r ** n - 1) / (r - 1)
+        lo, hi = (r, hi) if total < length else (lo, r)
+    return 0.5 * (lo + hi)
+
+
+def build():
+    xs = [0.0, XC - A, XC, XC + A, W]
+    zs = [0.0, ZC - A, ZC, ZC + A, H]
+    nx = [N_SIDE, N_HALF, N_HALF, N_SIDE]
+    nz = [N_BELOW, N_HALF, N_HALF, N_ABOVE]
+    ys = [0.0, DEPTH]
+    vertices, index = [], {}
+
+    def vertex(key, p):
+        if key not in index:
+            index[key] = len(vertices)
+            vertices.append(p)
+        return index[key]
+
+    def grid(i, k, j):
+        return vertex(("g", i, k, j), (xs[i], ys[j], zs[k]))
+
+    def on_circle(i, k, j):
+        dx, dz = xs[i] - XC, zs[k] - ZC
+        s = R / math.hypot(dx, dz)
+        return vertex(("c", i, k, j), (XC + dx * s, ys[j], ZC + dz * s))
+
+    def det(p, q, r, o):
+        a = [p[d] - o[d] for d in range(3)]
+        b = [q[d] - o[d] for d in range(3)]
+        c = [r[d] - o[d] for d in range(3)]
+        return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                + a[2] * (b[0] * c[1] - b[1] * c[0]))
+
+    blocks = []   # (8 vertex ids, (n1, n2, n3), grading text)
+    for I in range(4):
+        for K in range(4):
+            if I in (1, 2) and K in (1, 2):
+                continue
+            hexa = [grid(I, K, 0), grid(I + 1, K, 0), grid(I + 1, K, 1), grid(I, K, 1),
+                    grid(I, K + 1, 0), grid(I + 1, K + 1, 0), grid(I + 1, K + 1, 1), grid(I, K + 1, 1)]
+            blocks.append((hexa, (nx[I], N_DEPTH, nz[K]), "simpleGrading (1 1 1)"))
+
+    # The square's perimeter, counter-clockwise in (x, z) from its lower left corner,
+    # as (i, k) grid indices: corners and mid-face points alternate.
+    perimeter = [(1, 1), (2, 1), (3, 1), (3, 2), (3, 3), (2, 3), (1, 3), (1, 2)]
+    arcs, tube_faces, radial = {}, [], []
+    for n in range(8):
+        P, Q = perimeter[n], perimeter[(n + 1) % 8]
+        cells_t = nx[min(P[0], Q[0])] if P[1] == Q[1] else nz[min(P[1], Q[1])]
+        # x1 along the half face P -> Q, x2 from the tube out to the square, x3 along y.
+        hexa = [on_circle(*P, 0), on_circle(*Q, 0), grid(*Q, 0), grid(*P, 0),
+                on_circle(*P, 1), on_circle(*Q, 1), grid(*Q, 1), grid(*P, 1)]
+        p = [vertices[v] for v in hexa]
+        if det(p[1], p[3], p[4], p[0]) < 0:   # left-handed: walk the half face the other way
+            P, Q = Q, P
+            hexa = [on_circle(*P, 0), on_circle(*Q, 0), grid(*Q, 0), grid(*P, 0),
+                    on_circle(*P, 1), on_circle(*Q, 1), grid(*Q, 1), grid(*P, 1)]
+            p = [vertices[v] for v in hexa]
+        assert det(p[1], p[3], p[4], p[0]) > 0, f"O-grid block {P}-{Q} is left-handed"
+        length_p = math.dist(p[0], p[3])
+        length_q = math.dist(p[1], p[2])
+        g_p = geometric_ratio(length_p, FIRST_CELL, N_RADIAL) ** (N_RADIAL - 1)
+        g_q = geometric_ratio(length_q, FIRST_CELL, N_RADIAL) ** (N_RADIAL - 1)
+        radial.append((length_p, g_p))
+        radial.append((length_q, g_q))
+        # edgeGrading: x1 edges (0-1 3-2 7-6 4-5), x2 edges (0-3 1-2 5-6 4-7), x3 edges.
+        grading = f"edgeGrading (1 1 1 1 {g_p:.8g} {g_q:.8g} {g_q:.8g} {g_p:.8g} 1 1 1 1)"
+        blocks.append((hexa, (cells_t, N_RADIAL, N_DEPTH), grading))
+        tube_faces.append([hexa[0], hexa[4], hexa[5], hexa[1]])
+        for j in (0, 1):
+            a_, b_ = on_circle(*P, j), on_circle(*Q, j)
+            key = tuple(sorted((a_, b_)))
+            pa, pb = vertices[a_], vertices[b_]
+            mx, mz = 0.5 * (pa[0] + pb[0]) - XC, 0.5 * (pa[2] + pb[2]) - ZC
+            s = R / math.hypot(mx, mz)
+            arcs[key] = (XC + mx * s, ys[j], ZC + mz * s)
+
+    hex_faces = [(0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7)]
+    patches = {"inlet": [], "outlet": [], "sideWalls": [], "frontBack": [], "tube": []}
+    tube_sets = [set(f) for f in tube_faces]
+    eps = 1e-12
+    for hexa, _, _ in blocks:
+        for f in hex_faces:
+            face = [hexa[i] for i in f]
+            pts = [vertices[v] for v in face]
+            if set(face) in tube_sets:
+                patches["tube"].append(face)
+            elif all(abs(q[2]) < eps for q in pts):
+                patches["inlet"].append(face)
+            elif all(abs(q[2] - H) < eps for q in pts):
+                patches["outlet"].append(face)
+            elif all(abs(q[0]) < eps for q in pts) or all(abs(q[0] - W) < eps for q in pts):
+                patches["sideWalls"].append(face)
+            elif all(abs(q[1]) < eps for q in pts) or all(abs(q[1] - DEPTH) < eps for q in pts):
+                patches["frontBack"].append(face)
+    # Every block face that no other block shares must have a patch.
+    count = {}
+    for hexa, _, _ in blocks:
+        for f in hex_faces:
+            key = frozenset(hexa[i] for i in f)
+            count[key] = count.get(key, 0) + 1
+    n_boundary = sum(1 for c in count.values() if c == 1)
+    n_given = sum(len(v) for v in patches.values())
+    assert n_boundary == n_given, f"{n_boundary} block faces on the boundary, {n_given} given a patch"
+    return vertices, blocks, arcs, patches, radial
+
+
+def cell_count(blocks):
+    return sum(n[0] * n[1] * n[2] for _, n, _ in blocks)
+
+
+def write(path):
+    vertices, blocks, arcs, patches, radial = build()
+    types = {"inlet": "patch", "outlet": "patch", "sideWalls": "wall", "frontBack": "wall", "tube": "wall"}
+    shortest, longest = min(radial), max(radial)
+    out = ["FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }",
+           "// Written by cases/immersed_tube_fixed/mesh/make_blockmesh.py. Do not edit: change the script.",
+           f"// Bed {W * 1e3:g} x {DEPTH * 1e3:g} x {H * 1e3:g} mm (x, y, z), tube R = {R * 1e3:g} mm along y at "
+           f"x = {XC * 1e3:g} mm, z = {ZC * 1e3:g} mm;",
+           f"// O-grid to the square of half size {A * 1e3:g} mm, {N_RADIAL} radial cells from {FIRST_CELL * 1e3:g} mm "
+           f"(grading {shortest[1]:.3g} on the {shortest[0] * 1e3:.2f} mm",
+           f"// mid-face lines, {longest[1]:.3g} on the {longest[0] * 1e3:.2f} mm diagonals); {cell_count(blocks)} cells.",
+           "scale 1;",
+           "vertices", "("]
+    out += [f"    ({p[0]:.10g} {p[1]:.10g} {p[2]:.10g})  // {i}" for i, p in enumerate(vertices)]
+    out += [");", "blocks", "("]
+    for hexa, n, g in blocks:
+        out.append(f"    hex ({' '.join(map(str, hexa))}) ({n[0]} {n[1]} {n[2]}) {g}")
+    out += [");", "edges", "("]
+    out += [f"    arc {a} {b} ({p[0]:.10g} {p[1]:.10g} {p[2]:.10g})" for (a, b), p in arcs.items()]
+    out += [");", "boundary", "("]
+    for name, faces in patches.items():
+        out += [f"    {name}", "    {", f"        type {types[name]};", "        faces", "        ("]
+        out += [f"            ({' '.join(map(str, f))})" for f in faces]
+        out += ["        );", "    }"]
+    out += [");", "mergePatchPairs ();", ""]
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(out))
+    return cell_count(blocks)
+
+
+def main():
+    # absolute(), not resolve(): the free-tube case links this script from its own
+    # mesh/ folder and writes its own fluid/.
+    here = pathlib.Path(__file__).absolute().parent
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", default=str(here.parent / "fluid/system/blockMeshDict"))
+    args = parser.parse_args()
+    cells = write(args.out)
+    print(f"{args.out}: {cells} cells, tube R = {R} m at ({XC}, {ZC}), first radial cell {FIRST_CELL} m")
+
+
+if __name__ == "__main__":
+    main()
