@@ -1,0 +1,1 @@
+../../immersed_tube_fixed/dem/make_tube_stl.py
