@@ -1,0 +1,103 @@
+// The beds with an immersed tube (paper section 3.3, cases/immersed_tube_fixed and
+// cases/immersed_tube_free) with the real programs, short runs, each followed by the
+// case's own check (which exits 1 when a requirement fails):
+//  - fixed tube: pfcFluidFoam + pfc-liggghts, 20,000 particles settled for 0.3 s in
+//    the DEM script, then 0.1 s of gas (about 3.5-4 minutes here): the run's
+//    bookkeeping (all particles in the mesh, Newton's third law, the void fraction
+//    bounded by the packing limit in the thin cells on the tube), the gas momentum per
+//    window (the gas pays what the particles and the tube get) and the paper's
+//    Fig. 11a (the flow divides around the tube: slow particles below it, fast in the
+//    gaps beside it);
+//  - free tube without particles: pfc-rigidbody + pfcFluidFoam, the mesh moving with
+//    the tube (about 30 s): the tube falls through the air as in vacuum within 3%,
+//    the mesh follows it to round-off and freezes only near the distributor, the tube
+//    bounces, its momentum balances per window.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "solver_test_support.hpp"
+
+using namespace pfc::test;
+
+namespace {
+
+// The input files of cases/<name> in the temporary folder (symbolic links copied as
+// the files they name): the case files, body inputs, check and its module, the mesh
+// and STL generators, the LIGGGHTS scripts, fluid/0, fluid/system and fluid/constant's
+// dictionaries; no output of earlier runs.
+fs::path copy_tube_case(const std::string& name, const std::string& tag) {
+  const fs::path src = fs::path(PFC_SOURCE_DIR) / "cases" / name;
+  const fs::path dir = fs::temp_directory_path() / ("pfc-" + name + "-" + tag + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto copy_files = [&](const fs::path& from, const fs::path& to, auto keep) {
+    fs::create_directories(to);
+    for (const auto& e : fs::directory_iterator(from))
+      if (fs::is_regular_file(e.path()) && keep(e.path())) fs::copy_file(e.path(), to / e.path().filename());
+  };
+  copy_files(src, dir, [](const fs::path& p) {
+    const std::string n = p.filename().string();
+    return (p.extension() == ".yaml" && n.rfind("body_", 0) != 0) || n == "check" || n == "tube_bed.py";
+  });
+  copy_files(src / "mesh", dir / "mesh", [](const fs::path& p) { return p.extension() == ".py"; });
+  copy_files(src / "dem", dir / "dem",
+             [](const fs::path& p) { return p.extension() == ".liggghts" || p.extension() == ".py"; });
+  copy_files(src / "fluid" / "0", dir / "fluid" / "0", [](const fs::path&) { return true; });
+  copy_files(src / "fluid" / "system", dir / "fluid" / "system",
+             [](const fs::path& p) { return p.filename() != "blockMeshDict"; });
+  copy_files(src / "fluid" / "constant", dir / "fluid" / "constant", [](const fs::path&) { return true; });
+  for (const char* script : {"check", "mesh/make_blockmesh.py", "dem/make_tube_stl.py"})
+    fs::permissions(dir / script, fs::perms::owner_exec, fs::perm_options::add);
+  return dir;
+}
+
+void keep_or_remove(const fs::path& dir, bool failed) {
+  if (failed)
+    std::printf("[immersed_tube] the run is kept in %s\n", dir.c_str());
+  else
+    fs::remove_all(dir);
+}
+
+}  // namespace
+
+TEST(ImmersedTubeFixed, ShortRunBalancesAndTheFlowDividesAroundTheTube) {
+  const fs::path dir = copy_tube_case("immersed_tube_fixed", "short");
+  const PfcRun run = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("left out: fixed body: no rigid-body process"), std::string::npos) << run.output;
+
+  const PfcRun check = run_check(dir, "case.yaml");
+  const std::string& report = check.output;
+  EXPECT_LE(number_after(report, R"(largest relative error of drag sent vs momentum source ([-+0-9.eE]+))"), 1e-10);
+  EXPECT_EQ(number_after(report, R"(outside the mesh at most (\d+))"), 0);
+  EXPECT_LE(number_after(report, R"(solid fraction: largest in \d+ snapshots ([0-9.]+))"), 0.64 + 1e-9);
+  EXPECT_LE(number_after(report, R"(in the cells on the tube ([0-9.]+))"), 0.64 + 1e-9);
+  EXPECT_LE(std::abs(number_after(report, R"(per window after 10 ms: mean ([-+0-9.]+) W)")), 0.01)
+      << "gas momentum: (F_particles + F_tube) - (dP A - rho_f g V_gas), mean over the windows [W]";
+  const double below = number_after(report, R"(right below the tube ([0-9.]+) m/s)");
+  const double gaps = number_after(report, R"(in the gaps beside it ([0-9.]+) m/s)");
+  EXPECT_LT(below, gaps) << "Fig. 11a: the particles below the tube move slower than those in the gaps";
+  EXPECT_EQ(check.exit_code, 0) << report;
+  keep_or_remove(dir, HasFailure());
+}
+
+TEST(ImmersedTubeFree, WithoutParticlesTheTubeFallsAndTheMeshFollows) {
+  const fs::path dir = copy_tube_case("immersed_tube_free", "gas");
+  const PfcRun run = run_pfc(dir / "case_gas.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("left out: no particles"), std::string::npos) << run.output;
+
+  const PfcRun check = run_check(dir, "case_gas.yaml");
+  const std::string& report = check.output;
+  EXPECT_LE(number_after(report, R"(in the (?:\d+) windows it followed ([-+0-9.eE]+) m)"), 1e-9)
+      << "distance between the mesh's tube and the tube's pose [m]";
+  EXPECT_GT(number_after(report, R"(frozen in (\d+) windows)"), 0) << "the mesh freezes near the distributor";
+  EXPECT_LE(std::abs(number_after(report, R"(in vacuum [0-9.]+ mm: ([-+0-9.]+)%)")), 3.0)
+      << "the drop until the first wall contact against free fall [%]";
+  EXPECT_LE(number_after(report, R"(without wall contact ([-+0-9.eE]+) m g dt)"), 1e-6);
+  EXPECT_GT(number_after(report, R"(largest upward speed after the contact ([0-9.]+) m/s)"), 0.5);
+  EXPECT_EQ(check.exit_code, 0) << report;
+  keep_or_remove(dir, HasFailure());
+}
