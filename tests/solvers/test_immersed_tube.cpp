@@ -8,6 +8,12 @@
 //    window (the gas pays what the particles and the tube get) and the paper's
 //    Fig. 11a (the flow divides around the tube: slow particles below it, fast in the
 //    gaps beside it);
+//  - free tube with particles: pfc-rigidbody + pfc-liggghts (moving the tube's wall
+//    mesh, sending the particles' contact force) + pfcFluidFoam (the mesh moving with
+//    the tube), settling then 0.1 s (about 3 minutes): the mesh follows the tube, the
+//    tube's momentum balances, the contact force arrives intact, the fluid force stays
+//    below the tube's weight (the paper's Fig. 13d), the gas momentum balances, and the
+//    tube of the particles' density sinks into the bed;
 //  - free tube without particles: pfc-rigidbody + pfcFluidFoam, the mesh moving with
 //    the tube (about 30 s): the tube falls through the air as in vacuum within 3%,
 //    the mesh follows it to round-off and freezes only near the distributor, the tube
@@ -79,6 +85,26 @@ TEST(ImmersedTubeFixed, ShortRunBalancesAndTheFlowDividesAroundTheTube) {
   const double below = number_after(report, R"(right below the tube ([0-9.]+) m/s)");
   const double gaps = number_after(report, R"(in the gaps beside it ([0-9.]+) m/s)");
   EXPECT_LT(below, gaps) << "Fig. 11a: the particles below the tube move slower than those in the gaps";
+  EXPECT_EQ(check.exit_code, 0) << report;
+  keep_or_remove(dir, HasFailure());
+}
+
+TEST(ImmersedTubeFree, ShortRunTheTubeSinksIntoTheBed) {
+  const fs::path dir = copy_tube_case("immersed_tube_free", "short");
+  const PfcRun run = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  const PfcRun check = run_check(dir, "case.yaml");
+  const std::string& report = check.output;
+  EXPECT_LE(number_after(report, R"(in the (?:\d+) windows it followed ([-+0-9.eE]+) m)"), 1e-9);
+  EXPECT_LE(number_after(report, R"(without wall contact ([-+0-9.eE]+) m g dt)"), 1e-6);
+  EXPECT_LT(number_after(report, R"(\|F_fluid\| / m g from the fluid's window 1 on: mean [0-9.]+, largest ([0-9.]+))"),
+            1.0)
+      << "the paper's Fig. 13d: the fluid force on the tube stays below its weight";
+  EXPECT_LE(number_after(report, R"(used a window later ([-+0-9.eE]+) m g)"), 1e-9)
+      << "contact_forces: the force the tube used against LIGGGHTS' window average";
+  EXPECT_LE(std::abs(number_after(report, R"(gas momentum: .*? mean ([-+0-9.]+) W)")), 0.01);
+  EXPECT_GE(number_after(report, R"(it went ([0-9.]+) mm down)"), 5.0);
   EXPECT_EQ(check.exit_code, 0) << report;
   keep_or_remove(dir, HasFailure());
 }
