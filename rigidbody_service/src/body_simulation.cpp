@@ -45,6 +45,9 @@ Wrench BodySimulation::wrench(const RigidState& s, double /*t*/, double h) {
 void BodySimulation::step(double h) {
   const WrenchFunction f = [this](const RigidState& s, double t, double dt) { return wrench(s, t, dt); };
   const double before = contacts_ ? contacts_->report().nearest_gap : 0;  // < 0: in contact
+  // The wall's wrench at the step's start: velocity Verlet kicks with both
+  // ends of the step, so the reported impulse is the trapezoid of the two.
+  const Wrench wall_before = contacts_ ? contacts_->report().wall : Wrench{};
   if (config_.constraint.type == ConstraintType::prescribed) {
     state_ = config_.constraint.prescribed_state(t_ + h, q0_);
     wrench(state_, t_ + h, h);  // the contact and its report, for output
@@ -54,8 +57,8 @@ void BodySimulation::step(double h) {
   t_ += h;
   if (!contacts_) return;
   const ContactReport& r = contacts_->report();
-  wall_impulse_.force += h * r.wall.force;
-  wall_impulse_.torque += h * r.wall.torque;
+  wall_impulse_.force += 0.5 * h * (wall_before.force + r.wall.force);
+  wall_impulse_.torque += 0.5 * h * (wall_before.torque + r.wall.torque);
   overlap_max_ = std::max(overlap_max_, r.overlap);
   // Time in contact: the step's share where the gap is negative, the gap
   // taken linear over the step.
