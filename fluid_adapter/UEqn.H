@@ -16,7 +16,7 @@ UEqn.relax();
 
 if (pimple.momentumPredictor())
 {
-    // gradp: the Gauss gradient of the consistent face pressures (pEqn.H), the one
-    // the corrector and the particles use.
+    // gradp: the Gauss gradient of the one pressure per face (pEqn.H,
+    // seriesFaceInterpolation.H), the one the corrector and the particles use.
     solve(UEqn == voidfraction*(g - gradp));
 }

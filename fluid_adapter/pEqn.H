@@ -9,9 +9,16 @@ volScalarField rAU(1.0/UEqn.A());
 const volVectorField H(UEqn.H());
 volVectorField HbyA(constrainHbyA(rAU*H, U, p));
 const volScalarField K("K", sqr(voidfraction)*rAU);      // superficial conductance [s]
-// Without particles (a resolved body in a single-phase fluid) the face values
-// are pimpleFoam's linear ones (seriesFaceInterpolation.H).
-const surfaceScalarField Kf(seriesConductance(K, withParticles));
+// The face values: linear where the fluid's own terms carry the cells' resistance
+// (a resolved wall, free gas, no particles), in series where the particles' drag
+// does (a bed and its edges), blended per face by the drag's share of the face's
+// resistance (seriesFaceInterpolation.H): Ksl rAU is the drag's part of the
+// momentum diagonal, and the time derivative's part is left out of that share.
+surfaceScalarField dragShare("dragShare", mesh.magSf()*dimensionedScalar(dimless/dimArea, Zero));
+const surfaceScalarField Kf
+(
+    faceConductance(K, Ksl*rAU, fvm::ddt(voidfraction, U)().A()*rAU, dragShare)
+);
 
 // The flux without the pressure, plus the transient Rhie-Chow term (ddtCorr),
 // without which the velocity oscillates cell to cell when the inflow changes.
@@ -20,7 +27,7 @@ const surfaceScalarField Kf(seriesConductance(K, withParticles));
 surfaceScalarField qHbyA
 (
     "qHbyA",
-    Kf*(seriesDriveFlux(H/voidfraction + g, withParticles) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
+    Kf*(faceDriveFlux(H/voidfraction + g, dragShare) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
 );
 
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity
@@ -107,24 +114,14 @@ while (pimple.correctNonOrthogonal())
         phi = qHbyA - pEqn.flux();                           // superficial
         phiI = phi/voidfractionf;                            // interstitial
         p.relax();
-        // The cell pressure gradient from the one pressure per face; the velocity
-        // obeys its cell's momentum equation with it. Without particles the fluid
-        // is one phase with no resistance jumps, and the Gauss gradient of the
-        // linear face pressure (pimpleFoam's) is kept: the consistent face
-        // pressure's correction, of order D^2 times the curvature of HbyA, doubled
-        // the drag of a resolved body's wall on a mesh of 4 cells per half side
-        // (docs/fluid-adapter.md, "The body").
-        if (withParticles)
-        {
-            gradp = fvc::surfaceIntegrate
-            (
-                consistentFacePressure(p, K, voidfraction*HbyA + K*g)*mesh.Sf()
-            );
-        }
-        else
-        {
-            gradp = fvc::grad(p);
-        }
+        // The cell pressure gradient from the one pressure per face, linear or in
+        // series by the face's drag share (without particles: the Gauss gradient
+        // of the linear face pressure, pimpleFoam's); the velocity obeys its
+        // cell's momentum equation with it.
+        gradp = fvc::surfaceIntegrate
+        (
+            facePressure(p, K, voidfraction*HbyA + K*g, dragShare)*mesh.Sf()
+        );
         gradp.correctBoundaryConditions();
         U = HbyA + rAU*voidfraction*(g - gradp);
         U.correctBoundaryConditions();

@@ -1,33 +1,71 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Face values for the pressure-velocity coupling of a fluid whose resistance
-// jumps from one cell to the next: the surface of a packed bed, the bottom of a
-// bed on a distributor, a dense cluster in a fluidized bed.
+// Face values for the pressure-velocity coupling of model A, one formulation for a
+// fluid whose resistance jumps from one cell to the next (the surface of a packed
+// bed, the bottom of a bed on a distributor, a dense cluster in a fluidized bed)
+// and for a resolved flow along a body's wall, with or without particles around.
 //
-// Why: with the drag implicit in U, each cell obeys (superficial velocity q = eps U)
+// The cell law. With the drag implicit in U, each cell obeys (superficial
+// velocity q = eps U)
 //     q_c = a_c - K_c grad(p),   K = eps^2 rAU  [s],   a = eps HbyA + K g,
-// a conductance law. Across a face between two cells of very different K
-// (K_bed / K_free ~ 1e-3) the usual linear interpolation of rAU and HbyA puts
-// the face in the free cell: the pressure drop across the bed's first and last
-// half cells is lost (27-39% of Ergun's pressure drop in cases/ergun_bed with 4
-// cells over the bed height), and the Gauss cell gradient, built from linear face
-// pressures, gives the bed's edge cells 3/4 of their pressure gradient and the
-// free cells next to them 1/4 they cannot balance, so the cell velocity there
-// decouples from the flux.
+// and its resistance 1/K = A/eps^2 (A = 1/rAU, the momentum equation's diagonal)
+// is the sum of two parts:
+//     the particles' drag      R_p = Ksl/eps^2            (Ksl: UEqn.H's drag coefficient)
+//     the fluid's own          R_0 = (A - Ksl)/eps^2      (inertia, viscosity, convection).
 //
-// Treating the two half cells on either side of a face as conductors in series
-// (the same flux through both, one face pressure) gives
-//   - the face conductance: 1/K_f = (d_c/K_c + d_n/K_n)/D  (seriesConductance),
-//   - the face flux:  q_f = K_f (drive_f . S_f - snGrad(p) |S_f|) with the driving
-//     term drive = a/K = H/eps + g interpolated with the same series weights
-//     (reverse-linear: the weight of a cell is its distance to the face),
-//   - the face pressure, unique for both cells (consistentFacePressure):
-//       p_f = (w K_c p_c + (1-w) K_n p_n + w (1-w) D (a_c - a_n) . n) / (w K_c + (1-w) K_n)
-//     with the linear weight w of the owner and D the centre-to-centre distance.
-// The cell pressure gradient is then the Gauss sum of these face pressures. It
-// equals the linear one inside a uniform region, so nothing changes away from
-// jumps, and because every face carries one pressure, the pressure forces on the
-// fluid (eps grad p) and on the particles ((1 - eps) grad p) add up to the
-// boundary pressures exactly: momentum is conserved.
+// Two limits, two right answers:
+//  - Where the drag carries the resistance (a packed or fluidized bed), the cell
+//    law is Darcy's: each cell is a uniform porous block, and the two half cells
+//    on either side of a face are conductors in series (the same flux through
+//    both, one face pressure). Across a jump of K (K_bed / K_free ~ 1e-3) the
+//    linear interpolation of rAU and HbyA puts the face in the free cell and
+//    loses the pressure drop of the bed's first and last half cells (a third of
+//    Ergun's in cases/ergun_bed, README.md), and a Gauss cell
+//    gradient built from linear face pressures gives the bed's edge cells 3/4 of
+//    their pressure gradient, so their velocity decouples from the flux. In
+//    series:
+//      face conductance:  1/K_f = (d_c/K_c + d_n/K_n)/D       (d: centre-face distances, D = d_c + d_n)
+//      driving flux:      drive_f = (d_c drive_c + d_n drive_n)/D,  drive = a/K = H/eps + g
+//                         (reverse-linear: a cell's weight is its distance to the face)
+//      face pressure:     p_f = (w K_c p_c + (1-w) K_n p_n + w (1-w) D (a_c - a_n).n)
+//                               / (w K_c + (1-w) K_n)          (w: the owner's linear weight)
+//  - Where the fluid's own terms carry it (a resolved wall, free gas), the flow
+//    is resolved and the velocity varies between cells for reasons other than
+//    K: the "same flux through both half cells" of the series model is then
+//    false. Its face pressure adds w (1-w) D (a_c - a_n)/K, of order D^2 times
+//    the curvature of HbyA, which doubled a resolved cube's drag
+//    (cases/body_prescribed_motion/README.md), and the reverse-linear weights
+//    are first order on a graded mesh (they raised the force on the sphere of
+//    cases/sphere_sedimentation: docs/fluid-adapter.md). There pimpleFoam's
+//    linear values are right.
+//
+// One formulation for both: each face takes the two parts of the resistance as
+// each is right,
+//     1/K_f = 1/linear(1/R_0) + reverseLinear(R_p)
+// (the fluid's own conductance interpolated linearly, as pimpleFoam's rAU; the
+// drag's resistance added over the two half cells in series), and with the
+// face's drag share
+//     beta = R_p,f / (R_p,f + R_s,f)     in [0, 1],
+// R_s the steady part of the fluid's own resistance (viscous and convective
+// diagonal, (A - A_ddt - Ksl)/eps^2, linearly interpolated), the driving flux
+// and the face pressure are the blends
+//     drive_f = (1 - beta) linear(drive) + beta reverseLinear(drive)
+//     p_f     = (1 - beta) linear(p)     + beta (series face pressure above).
+// The time derivative's diagonal A_ddt = eps/dt is left out of the share: it is
+// balanced by its own old-time part in H, so it tells neither a resolved flow
+// nor a porous one, and a share that counted it would make a steady bed's
+// pressure drop depend on the time step (docs/fluid-adapter.md: counted, it
+// cost cases/ergun_bed part of its pressure drop).
+// Without particles (Ksl = 0, eps = 1, or a body in free gas) beta is 0 and every
+// face value is pimpleFoam's linear one; in a packed bed, where the drag
+// outweighs viscosity and convection by orders of magnitude, beta is close to 1
+// and the values are the series ones; next to a body inside a bed each face
+// takes what its cells' steady momentum balance is made of. The blend is linear
+// in the drag's share of the resistance: no switch and no threshold.
+//
+// The cell pressure gradient is the Gauss sum of the p_f. Every face carries one
+// pressure, so the pressure forces on the fluid (eps grad p) and on the particles
+// ((1 - eps) grad p) still add up to the boundary pressures: momentum is
+// conserved whatever beta is.
 #ifndef pfcSeriesFaceInterpolation_H
 #define pfcSeriesFaceInterpolation_H
 
@@ -39,46 +77,67 @@
 namespace Foam
 {
 
-// Face conductance of two half cells in series; on non-coupled boundary faces the
-// conductance of the boundary cell (the patch values of K may be anything).
-// inSeries false: linear interpolation, pimpleFoam's, for a fluid without
-// particles (no resistance jumps): the series weights are reverse-linear, first
-// order on a graded mesh, and on the graded O-grid of a resolved body they
-// changed its force by tens of percent in a transient.
-inline tmp<surfaceScalarField> seriesConductance(const volScalarField& K, const bool inSeries = true)
+// The face conductance K_f (see the top of this file) and, in dragShare, each
+// face's share beta of its steady resistance that is the particles' drag.
+// dragFraction is Ksl/A per cell (Ksl rAU: the drag's part of the momentum
+// diagonal A), transientFraction A_ddt/A (the time derivative's part). On
+// non-coupled boundary faces K_f is the boundary cell's K (the patch values of K
+// may be anything) and beta that cell's share.
+inline tmp<surfaceScalarField> faceConductance
+(
+    const volScalarField& K,
+    const volScalarField& dragFraction,
+    const volScalarField& transientFraction,
+    surfaceScalarField& dragShare
+)
 {
-    const volScalarField resistance("resistance", 1.0/K);
+    const fvMesh& mesh = K.mesh();
+    // A cell all drag (dragFraction -> 1) has no own resistance to speak of; the
+    // clip keeps 1/R_0 finite.
+    const volScalarField xi("xi", min(max(dragFraction, scalar(0)), scalar(1) - 1e-9));
+    const volScalarField steady("steady", max(1.0 - xi - transientFraction, scalar(0)));
+    const volScalarField ownConductance("ownConductance", K/(1.0 - xi));   // 1/R_0 = eps^2/(A - Ksl)
+    const volScalarField dragResistance("dragResistance", xi/K);           // R_p = Ksl/eps^2
+    const volScalarField steadyResistance("steadyResistance", steady/K);   // R_s = (A - A_ddt - Ksl)/eps^2
+    const surfaceScalarField Rpf(reverseLinear<scalar>(mesh).interpolate(dragResistance));
+    const surfaceScalarField Rsf(linear<scalar>(mesh).interpolate(steadyResistance));
     tmp<surfaceScalarField> tKf
     (
-        inSeries
-      ? 1.0/reverseLinear<scalar>(K.mesh()).interpolate(resistance)
-      : linear<scalar>(K.mesh()).interpolate(K)
+        1.0/(1.0/linear<scalar>(mesh).interpolate(ownConductance) + Rpf)
     );
     surfaceScalarField& Kf = tKf.ref();
     Kf.rename("Kf");
+    dragShare = Rpf/max(Rpf + Rsf, dimensionedScalar("small", Rpf.dimensions(), VSMALL));
+    dragShare.rename("dragShare");
+    const volScalarField cellShare("cellShare", xi/max(xi + steady, scalar(VSMALL)));
     surfaceScalarField::Boundary& Kfb = Kf.boundaryFieldRef();
+    surfaceScalarField::Boundary& betab = dragShare.boundaryFieldRef();
     forAll(Kfb, patchi)
     {
         if (!K.boundaryField()[patchi].coupled())
         {
             Kfb[patchi] = K.boundaryField()[patchi].patchInternalField();
+            betab[patchi] = cellShare.boundaryField()[patchi].patchInternalField();
         }
     }
     return tKf;
 }
 
-// The driving term a/K of each cell interpolated to the faces with the weights of
-// two conductors in series (reverse-linear), as a flux: drive_f . S_f [m4/s2].
-// inSeries false: linear weights (see seriesConductance).
-inline tmp<surfaceScalarField> seriesDriveFlux(const volVectorField& drive, const bool inSeries = true)
+// The driving term a/K of each cell interpolated to the faces, as a flux
+// drive_f . S_f [m4/s2]: linear weights blended with the series (reverse-linear)
+// ones by the face's drag share. Non-coupled boundary faces: the boundary cell's.
+inline tmp<surfaceScalarField> faceDriveFlux
+(
+    const volVectorField& drive,
+    const surfaceScalarField& dragShare
+)
 {
     const fvMesh& mesh = drive.mesh();
     tmp<surfaceScalarField> tflux
     (
         (
-            inSeries
-          ? reverseLinear<vector>(mesh).interpolate(drive)
-          : linear<vector>(mesh).interpolate(drive)
+            (1.0 - dragShare)*linear<vector>(mesh).interpolate(drive)
+          + dragShare*reverseLinear<vector>(mesh).interpolate(drive)
         ) & mesh.Sf()
     );
     surfaceScalarField::Boundary& fb = tflux.ref().boundaryFieldRef();
@@ -94,7 +153,7 @@ inline tmp<surfaceScalarField> seriesDriveFlux(const volVectorField& drive, cons
 
 // The face pressure seen by both cells when the flux through their half cells is
 // the same (see the top of this file); a = eps HbyA + K g, superficial [m/s].
-inline tmp<surfaceScalarField> consistentFacePressure
+inline tmp<surfaceScalarField> seriesFacePressure
 (
     const volScalarField& p,
     const volScalarField& K,
@@ -110,11 +169,23 @@ inline tmp<surfaceScalarField> consistentFacePressure
     (
         fv::snGradScheme<vector>::snGrad(a, tmp<surfaceScalarField>(mesh.deltaCoeffs()), "snGrad(a)")
     );
+    return (linearInterpolate(K*p) - w*(1.0 - w)*sqr(distance)*(jumpOfA & normal))/linearInterpolate(K);
+}
+
+// One pressure per face: the linear face pressure blended with the series one by
+// the face's drag share; on non-coupled boundary faces the boundary condition's.
+inline tmp<surfaceScalarField> facePressure
+(
+    const volScalarField& p,
+    const volScalarField& K,
+    const volVectorField& a,
+    const surfaceScalarField& dragShare
+)
+{
     tmp<surfaceScalarField> tpf
     (
-        (linearInterpolate(K*p) - w*(1.0 - w)*sqr(distance)*(jumpOfA & normal))/linearInterpolate(K)
+        (1.0 - dragShare)*linearInterpolate(p) + dragShare*seriesFacePressure(p, K, a)
     );
-    // Non-coupled boundary faces: the boundary condition's pressure.
     surfaceScalarField::Boundary& pfb = tpf.ref().boundaryFieldRef();
     forAll(pfb, patchi)
     {
