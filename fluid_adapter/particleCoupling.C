@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 
+#include "meshSearch.H"
+#include "treeDataFace.H"
 #include "pfc/core/user_error.hpp"
 #include "pfc/models/drag_law.hpp"
 #include "pfc/protocol/fields.hpp"
@@ -67,11 +69,22 @@ void ParticleCoupling::set_particles(const double* state, std::size_t n) {
 }
 
 // Search from the cell of the previous window, then its neighbours, then the
-// mesh's octree: particles move less than a cell per window in stable runs.
+// mesh's octree: particles move less than a cell per window in stable runs. All
+// three use the current geometry: pointInCell the moved points, and OpenFOAM
+// drops its cell octree when the mesh moves (polyMesh::movePoints), so findCell
+// builds it again on the moved cells.
+//
+// A centre in no cell lies inside the body (between the DEM's wall mesh and the
+// fluid's faceted patch, or where the body moved within the window) or beyond a
+// wall. If the particle still reaches into the fluid, its centre within its
+// radius of a boundary face, it goes to that face's cell: its volume and drag
+// stay in the fluid, next to the surface, instead of vanishing from both. A
+// particle farther away is outside (outsideParticles says what happens).
 void ParticleCoupling::locate(CouplingReport& report) {
   const auto t0 = Clock::now();
   const std::size_t n = particles_.size();
   cell_.assign(n, -1);
+  std::unique_ptr<Foam::meshSearch> boundary;  // built on the current mesh when first needed
   std::unordered_map<long long, Foam::label> now;
   now.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -92,6 +105,15 @@ void ParticleCoupling::locate(CouplingReport& report) {
       }
     }
     if (found < 0) found = mesh_.findCell(x);
+    if (found < 0) {
+      if (!boundary) boundary = std::make_unique<Foam::meshSearch>(mesh_);
+      const auto& tree = boundary->boundaryTree();
+      const Foam::pointIndexHit hit = tree.findNearest(x, Foam::sqr(particles_.r[i]));
+      if (hit.hit()) {
+        found = mesh_.faceOwner()[tree.shapes().faceLabels()[hit.index()]];
+        ++report.near_boundary;
+      }
+    }
     cell_[i] = found;
     if (found >= 0)
       now[tag] = found;
@@ -99,6 +121,11 @@ void ParticleCoupling::locate(CouplingReport& report) {
       ++report.outside;
   }
   last_cell_.swap(now);
+  if (report.near_boundary > 0)
+    Foam::Info << "pfcFluidFoam: " << report.near_boundary << " of " << n
+               << " particles have their centre in no cell but within their radius of the mesh boundary at t = "
+               << mesh_.time().value() << " s (inside the body or beyond a wall); they are given to the cell of the "
+               << "nearest boundary face" << Foam::endl;
   report.particles = n;
   report.seconds_locate += seconds_since(t0);
 }

@@ -33,7 +33,8 @@ struct ParticleSet {
 // What a window's coupling did, for the monitors and the log.
 struct CouplingReport {
   std::size_t particles = 0;
-  std::size_t outside = 0;            // centre in no cell of the mesh
+  std::size_t outside = 0;            // centre in no cell, farther than its radius from the mesh boundary
+  std::size_t near_boundary = 0;      // centre in no cell, within its radius of the boundary: in its nearest cell
   double particle_volume = 0;         // [m3] of located particles
   double deposited_volume = 0;        // [m3] sum over cells of (1 - eps) V: equals particle_volume
   double moved_volume = 0;            // [m3] moved to neighbours by the solid-fraction limit
@@ -55,7 +56,11 @@ class ParticleCoupling {
   // Drag coefficient of each particle [N s/m] from the last update_drag (0 outside the mesh).
   const std::vector<double>& ksl() const { return ksl_; }
 
-  // Locates the particles and fills the void fraction; returns particles outside.
+  // Locates the particles on the current (moved) mesh and fills the void
+  // fraction. A particle whose centre lies in no cell but within its radius of
+  // the mesh boundary (inside the body next to its surface, or just beyond a
+  // wall) belongs to the cell of the nearest boundary face; one farther away
+  // is outside (no void fraction, no force).
   void update_void_fraction(Foam::volScalarField& voidfraction, CouplingReport& report);
 
   // Drag coefficient of each particle from the current U, and the cell fields of
