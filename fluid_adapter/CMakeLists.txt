@@ -13,8 +13,8 @@ openfoam_add_application(pfcFluidFoam
     voidfraction/centreVoidFraction.C
     voidfraction/dividedVoidFraction.C
     voidfraction/gaussianVoidFraction.C
-  INCLUDES finiteVolume meshTools dynamicMesh dynamicFvMesh functionObjects/forces
-  LIBS finiteVolume meshTools dynamicMesh dynamicFvMesh forces pfc_client pfc_particle_fluid)
+  INCLUDES finiteVolume meshTools surfMesh dynamicMesh dynamicFvMesh functionObjects/forces
+  LIBS finiteVolume meshTools surfMesh dynamicMesh dynamicFvMesh forces pfc_client pfc_particle_fluid)
 target_include_directories(pfcFluidFoam PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenFOAM's run-time folder (etc/controlDict), for runs without its bashrc.
 target_compile_definitions(pfcFluidFoam PRIVATE PFC_OPENFOAM_PROJECT_DIR="${OpenFOAM_PROJECT_DIR}")

@@ -3,11 +3,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "dynamicFvMesh.H"
 #include "dynamicMotionSolverFvMesh.H"
 #include "forces.H"
 #include "staticFvMesh.H"
+#include "triSurface.H"
 #include "pfcBodyStretch.H"
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/fields.hpp"
@@ -132,6 +134,8 @@ BodyCoupling::BodyCoupling(Foam::dynamicFvMesh& mesh, const Foam::IOdictionary& 
                                 key, patch_name_.c_str(), str(centre0_), str(centroid),
                                 Foam::mag(centroid - centre0_), size));
 
+  if (body->found("wallMesh")) check_wall_mesh(*body, key, bodyBox);
+
   if (stretch_) {
     stretch_->attach(patch_id_);
     Foam::word where;
@@ -161,6 +165,66 @@ BodyCoupling::BodyCoupling(Foam::dynamicFvMesh& mesh, const Foam::IOdictionary& 
 }
 
 BodyCoupling::~BodyCoupling() = default;
+
+// The box of `box` and of its images in the mirror planes (through the centre):
+// the whole body's, when the mesh holds a half or a quarter of it.
+Foam::boundBox BodyCoupling::whole_body_box(const Foam::boundBox& box) const {
+  Foam::pointField corners(box.points());
+  for (const Foam::vector& n : mirror_normals_) {
+    const Foam::label m = corners.size();
+    corners.setSize(2 * m);
+    for (Foam::label i = 0; i < m; ++i) corners[m + i] = corners[i] - 2 * ((corners[i] - centre0_) & n) * n;
+  }
+  return Foam::boundBox(corners, false);
+}
+
+// The DEM's wall mesh of this body (its STL, TUBE-SPEC.md) must be the body the
+// fluid's patch describes, at the same place and of the same size at t = 0: a
+// file in millimetres, another body's or a shifted one would give the particles
+// a wall where the fluid has none. Compared as bounding boxes, both completed by
+// the mirror images (a quarter patch against a whole or a quarter STL).
+void BodyCoupling::check_wall_mesh(const Foam::dictionary& body, const std::string& key,
+                                   const Foam::boundBox& patchBox) const {
+  const Foam::fileName given = body.get<Foam::fileName>("wallMesh");
+  const Foam::fileName path = given.isAbsolute() ? given : mesh_.time().path() / given;
+  const std::string boundary = mesh_.time().constant() + "/polyMesh/boundary";
+  if (!Foam::isFile(path))
+    throw UserError(fmt::format("{} {{ wallMesh \"{}\"; }}: no file {} (the path is relative to the fluid case "
+                                "folder {}); name the STL of the DEM's wall mesh of this body",
+                                key, given.c_str(), path.c_str(), mesh_.time().path().c_str()));
+  const Foam::triSurface surface(path);
+  if (surface.points().empty())
+    throw UserError(fmt::format("{} {{ wallMesh \"{}\"; }}: {} holds no triangles", key, given.c_str(),
+                                path.c_str()));
+  const Foam::boundBox fluid = whole_body_box(patchBox);
+  const Foam::boundBox dem = whole_body_box(Foam::boundBox(surface.points(), false));
+  const double size = Foam::cmptMax(fluid.span());
+  const double tolerance = body.getOrDefault<Foam::scalar>("wallMeshTolerance", 0.01 * size);
+  if (!(tolerance >= 0))
+    throw UserError(fmt::format("{}: wallMeshTolerance {} must be >= 0 [m]", key, tolerance));
+  static const char* const axes[3] = {"x", "y", "z"};
+  double worst = 0;
+  std::string where;
+  for (Foam::direction i = 0; i < 3; ++i)
+    for (const auto& [a, b, side] : {std::tuple{fluid.min()[i], dem.min()[i], "min"},
+                                     std::tuple{fluid.max()[i], dem.max()[i], "max"}})
+      if (std::abs(a - b) > worst) {
+        worst = std::abs(a - b);
+        where = fmt::format("{} {}", axes[i], side);
+      }
+  if (worst > tolerance)
+    throw UserError(fmt::format(
+        "{} {{ wallMesh \"{}\"; }}: the DEM's wall mesh {} spans {} to {}, the fluid's body patch '{}' ({}{}) "
+        "spans {} to {}: they differ by {:.6g} m at {}, more than wallMeshTolerance {:.6g} m{}. Both must be the "
+        "same body at t = 0, in metres: give the STL the DEM script reads (fix mesh/surface ... file), or correct "
+        "it (its units, its position), or the fluid's mesh; raise wallMeshTolerance only for a known, small "
+        "difference",
+        key, given.c_str(), path.c_str(), str(dem.min()), str(dem.max()), patch_name_.c_str(), boundary,
+        mirror_names_.empty() ? "" : ", mirror images included", str(fluid.min()), str(fluid.max()), worst, where,
+        tolerance, body.found("wallMeshTolerance") ? "" : " (the default, 1% of the body's size)"));
+  Foam::Info << "pfcFluidFoam: the DEM's wall mesh " << path << " matches the body patch " << patch_name_
+             << " within " << worst << " m (wallMeshTolerance " << tolerance << " m)" << Foam::endl;
+}
 
 void BodyCoupling::check_velocity_condition(const Foam::volVectorField& U) const {
   if (!present_) return;

@@ -79,6 +79,11 @@ class BodyCoupling {
 
  private:
   Foam::vector mirrored_force(const Foam::vector& f) const;
+  Foam::boundBox whole_body_box(const Foam::boundBox& box) const;
+  // body { wallMesh "<STL>"; wallMeshTolerance <m>; }: the DEM's wall mesh has
+  // the patch's bounding box (mirror images included), else a UserError naming
+  // both files, the boxes and the fix.
+  void check_wall_mesh(const Foam::dictionary& body, const std::string& key, const Foam::boundBox& patchBox) const;
   Foam::vector mirrored_torque(const Foam::vector& t) const;
 
   Foam::dynamicFvMesh& mesh_;
