@@ -2,9 +2,11 @@
 // superficial face flux q = K_f (drive_f . S_f - snGrad(p) |S_f|), K = eps^2 rAU,
 // drive = H/eps + g (q is the absolute flux; on a moving mesh the continuity
 // holds for its part relative to the faces' motion, meshPhi = swept volume/dt),
-// with the face values of two half cells in series (seriesFaceInterpolation.H),
-// so that the pressure drop across the edge of a packed bed is not lost and the
-// cell velocity (which the drag uses) stays equal to the flux there.
+// with face values that are those of two half cells in series where the drag
+// carries the resistance (seriesFaceInterpolation.H), so that the pressure drop
+// across the edge of a packed bed is not lost and the cell velocity (which the
+// drag uses) stays equal to the flux there, and pimpleFoam's linear ones where
+// the fluid's own terms do (a resolved body's wall).
 volScalarField rAU(1.0/UEqn.A());
 const volVectorField H(UEqn.H());
 volVectorField HbyA(constrainHbyA(rAU*H, U, p));

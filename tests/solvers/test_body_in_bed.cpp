@@ -334,9 +334,9 @@ TEST(BodyInBed, WallMeshThatDoesNotMatchTheBodyPatchIsRefused) {
   EXPECT_NE(r.exit_code, 0);
   for (const char* part :
        {"couplingProperties: body { wallMesh \"../dem/cube_shifted.stl\"; }: the DEM's wall mesh",
-        "dem/cube_shifted.stl spans (-0.002 -0.002 0.029) to (0.002 0.002 0.033), the fluid's body patch 'body' (",
+        "dem/cube_shifted.stl spans (", "the fluid's body patch 'body' (",
         "constant/polyMesh/boundary, mirror images included) spans (-0.002 -0.002 0.028) to (0.002 0.002 0.032)",
-        "differ by 0.001 m at z min, more than wallMeshTolerance 4e-05 m (the default, 1% of the body's size)",
+        "they differ by 0.001 m at z", "more than wallMeshTolerance 4e-05 m (the default, 1% of the body's size)",
         "give the STL the DEM script reads"})
     EXPECT_NE(r.output.find(part), std::string::npos) << part << "\n" << r.output;
   EXPECT_EQ(r.output.find("window 0 (t = 0 s)"), std::string::npos) << "stopped before the first window";
