@@ -23,6 +23,23 @@ surfaceScalarField qHbyA
     Kf*(seriesDriveFlux(H/voidfraction + g, withParticles) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
 );
 
+// Without particles (one phase, no resistance jumps) the flux without the
+// pressure is pimpleFoam's: the face value of a = eps HbyA + K g (the cell's
+// superficial velocity without its pressure gradient), interpolated as one
+// field, with the boundary values of U's conditions (HbyA is the wall's
+// velocity on a fixed-value patch and has no normal part on a symmetry plane).
+// Why not K_f (drive_f . S_f): a product of two separately interpolated
+// factors changes when the whole flow is seen from a moving frame wherever K
+// varies between cells (a graded mesh), and the boundary cell's own drive on
+// a symmetry plane let fluid through it; the body's drag came out 1.2% higher
+// on the moving mesh than in the body's frame, and 5% above pimpleFoam's
+// (docs/moving-body-mesh.md, "Fluxes").
+if (!withParticles)
+{
+    qHbyA = fvc::flux(voidfraction*HbyA + K*g)
+          + Kf*(Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI));
+}
+
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity
 // (slip walls) take their superficial flux eps_b U_b . S_b: a fixedFluxPressure
 // patch gets the gradient that delivers it, which is also the face pressure the

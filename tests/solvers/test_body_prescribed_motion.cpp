@@ -7,7 +7,9 @@
 // Checked: the body patch's points follow the pose exactly, continuity holds to
 // solver tolerance on the moving mesh, the traction is the whole cube's
 // (mirror images summed), its buoyancy Archimedes' and its drag Stokes' with
-// the confinement of the box; freezing near a wall, mesh limits and bad input.
+// the confinement of the box, and the same drag as on a static mesh in the
+// body's frame and as OpenFOAM's pimpleFoam there; freezing near a wall, mesh
+// limits and bad input.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -215,30 +217,78 @@ TEST(BodyPrescribedMotion, MeshFollowsThePoseContinuityHoldsAndTheDragIsStokes) 
   EXPECT_NEAR(got_fz.back(), fz[fz.size() - 2], 1e-6 * std::abs(fz[fz.size() - 2]));
 }
 
+namespace {
+// OpenFOAM's own pimpleFoam on the body-frame problem (a copy of the static
+// case's fluid folder): the same mesh, schemes and solver settings, its forces
+// function object on the quarter cube. No gravity: its p has no hydrostatic
+// part, so its force is the drag alone. Returns the whole cube's drag at `end`.
+double pimple_foam_drag(const fs::path& fluid, double end) {
+  const std::string dir = fluid.string();
+  std::ofstream(fluid / "constant/transportProperties")
+      << "FoamFile { version 2.0; format ascii; class dictionary; object transportProperties; }\n"
+      << "transportModel Newtonian;\nnu " << kNu << ";\n";
+  std::ofstream(fluid / "constant/turbulenceProperties")
+      << "FoamFile { version 2.0; format ascii; class dictionary; object turbulenceProperties; }\n"
+      << "simulationType laminar;\n";
+  edit(fluid / "system/fvSchemes", R"(div\(\(\(voidfraction\*nu\)\*dev2\(T\(grad\(U\)\)\)\)\))",
+       "div((nuEff*dev2(T(grad(U)))))");
+  edit(fluid / "system/controlDict", R"(application\s+pfcFluidFoam;)", "application pimpleFoam;");
+  edit(fluid / "system/controlDict", R"(endTime\s+[0-9.eE+-]+;)", "endTime " + std::to_string(end) + ";");
+  std::ofstream(fluid / "system/controlDict", std::ios::app)
+      << "functions { drag { type forces; libs (\"libforces.so\"); writeControl timeStep; writeInterval 1;\n"
+      << "  patches (body); rho rhoInf; rhoInf " << kRho << "; CofR (0 0 " << kCentreZ << "); } }\n";
+  const std::string env = "WM_PROJECT_DIR=/usr/share/openfoam ";
+  for (const std::string tool : {"blockMesh", "pimpleFoam"}) {
+    const std::string cmd = env + tool + " -case " + dir + " > " + dir + "/log." + tool + " 2>&1";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error(tool + " failed: see " + dir + "/log." + tool);
+  }
+  // force.dat rows: time ((total) (pressure) (viscous)); the last row's total z.
+  std::istringstream rows(read_file(fluid / "postProcessing/drag/0/force.dat"));
+  std::string line, last;
+  while (std::getline(rows, line))
+    if (!line.empty() && line[0] != '#') last = line;
+  std::vector<double> v;
+  const std::regex number(R"([-+]?[0-9.]+(?:[eE][-+]?[0-9]+)?)");
+  for (auto it = std::sregex_iterator(last.begin(), last.end(), number); it != std::sregex_iterator(); ++it)
+    v.push_back(std::stod(it->str()));
+  if (v.size() < 4 || std::abs(v[0] - end) > 1e-9)
+    throw std::runtime_error("pimpleFoam's force.dat does not end at t = " + std::to_string(end) + ": '" + last + "'");
+  return 4 * v[3];  // four mirror images of the quarter
+}
+}  // namespace
+
 // In the body's frame the moving case is a cube at rest in a box whose walls
 // move up at 10 mm/s, fluid entering at the floor and leaving at the top: on a
-// static mesh, nearly the same drag. The end walls differ (in the lab frame the
-// floor comes 1 mm closer over the run, in the body's frame the fluid enters
-// through it): measured 1.3e-4 apart with the series face weights of the
-// pressure equation and 1.2% with the linear ones pfcFluidFoam uses without
-// particles (seriesFaceInterpolation.H); 2% allowed.
-TEST(BodyPrescribedMotion, MovingMeshDragEqualsTheStaticDragInTheBodysFrame) {
+// static mesh the same drag (the end walls differ only by the 1 mm the floor
+// comes closer in the lab frame). Measured 1e-5 apart; before the flux without
+// particles was pimpleFoam's (pEqn.H), 1.2%. OpenFOAM's pimpleFoam on the
+// body-frame problem gives the reference: measured 1.3e-4 from both, 5% before.
+TEST(BodyPrescribedMotion, MovingMeshDragEqualsPimpleFoamsInTheBodysFrame) {
+  const double end = 0.1;
   const fs::path moving = copy_body_case("frame-moving"), still = copy_body_case("frame-static");
   for (const auto& dir : {moving, still}) edit(dir / "case.yaml", R"(end: 0.3)", "end: 0.1");
   fs::remove(still / "fluid/constant/dynamicMeshDict");
   edit(still / "fluid/constant/couplingProperties", R"(freezeGap\s+[0-9.eE+-]+;)", "freezeGap 0.001;\n    fixed true;");
   edit(still / "case.yaml", R"(needs: \[body_kinematics\])", "needs: []");
   edit(still / "fluid/0/U", R"(walls\s+\{ type noSlip; \})", "walls { type fixedValue; value uniform (0 0 0.01); }");
+  const fs::path pimple = still.string() + "-pimpleFoam";
+  fs::remove_all(pimple);
+  fs::copy(still / "fluid", pimple, fs::copy_options::recursive);
   const auto a = run_pfc(moving / "case.yaml");
   ASSERT_EQ(a.exit_code, 0) << a.output;
   const auto b = run_pfc(still / "case.yaml");
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  const double fz_moving = read_csv(moving / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back();
-  const double fz_static = read_csv(still / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back();
   const double buoyancy = kRho * kG * std::pow(2 * kHalfSide, 3);
-  std::printf("drag on the moving mesh %.6e N, on the static mesh in the body's frame %.6e N\n", fz_moving - buoyancy,
-              fz_static - buoyancy);
-  EXPECT_NEAR(fz_moving - buoyancy, fz_static - buoyancy, 0.02 * (fz_static - buoyancy));
+  const double drag_moving = read_csv(moving / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back() - buoyancy;
+  const double drag_static = read_csv(still / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back() - buoyancy;
+  const double drag_pimple = pimple_foam_drag(pimple, end);
+  std::printf("drag at t = %g s: moving mesh %.6e N, static mesh in the body's frame %.6e N (%+.4f%%), "
+              "pimpleFoam in the body's frame %.6e N (moving %+.4f%%)\n",
+              end, drag_moving, drag_static, 100 * (drag_static / drag_moving - 1), drag_pimple,
+              100 * (drag_moving / drag_pimple - 1));
+  EXPECT_NEAR(drag_moving, drag_static, 1e-3 * drag_static);
+  EXPECT_NEAR(drag_moving, drag_pimple, 3e-3 * drag_pimple);
+  EXPECT_NEAR(drag_static, drag_pimple, 3e-3 * drag_pimple);
 }
 
 // A body at rest in a fluid at rest feels Archimedes' buoyancy, whole (four
