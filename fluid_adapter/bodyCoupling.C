@@ -178,7 +178,7 @@ Foam::boundBox BodyCoupling::whole_body_box(const Foam::boundBox& box) const {
   return Foam::boundBox(corners, false);
 }
 
-// The DEM's wall mesh of this body (its STL, TUBE-SPEC.md) must be the body the
+// The DEM's wall mesh of this body (its STL, docs/fluid-adapter.md) must be the body the
 // fluid's patch describes, at the same place and of the same size at t = 0: a
 // file in millimetres, another body's or a shifted one would give the particles
 // a wall where the fluid has none. Compared as bounding boxes, both completed by

@@ -17,7 +17,7 @@ transport:
   connect_timeout: 900         # the DEM script settles the bed before it connects
 scheme:
   type: serial_staggered
-  order: [body, dem, fluid]    # TUBE-SPEC.md: the body moves with last window's forces, the DEM
+  order: [body, dem, fluid]    # the body moves with last window's forces, the DEM
                                # moves its mesh to the new pose, then the fluid answers
 trace:
   enabled: false

@@ -14,7 +14,7 @@ transport:
   connect_timeout: 300
 scheme:
   type: serial_staggered
-  order: [body, dem, fluid]    # TUBE-SPEC.md
+  order: [body, dem, fluid]    # as case.yaml
 trace:
   enabled: false
 participants:

@@ -113,7 +113,7 @@ double confined_cube_drag(double U) {
 }  // namespace
 
 // The prescribed body: in window k it sends the pose at the window's end
-// (BODY-SPEC timing), x(t) = centre + velocity t, no rotation, and writes the
+// (protocols/fields.md timing), x(t) = centre + velocity t, no rotation, and writes the
 // traction it receives to body_traction_received.csv. Run by `pfc run` only
 // (the case file starts this test binary with this filter).
 TEST(PrescribedBody, DISABLED_SendsPoseOfConstantVelocity) {
