@@ -18,5 +18,5 @@ if (pimple.momentumPredictor())
 {
     // gradp: the Gauss gradient of the one pressure per face (pEqn.H,
     // seriesFaceInterpolation.H), the one the corrector and the particles use.
-    solve(UEqn == voidfraction*(g - gradp));
+    pfc::fluid::checkLinearSolve(solve(UEqn == voidfraction*(g - gradp)), w.index, runTime.value());
 }

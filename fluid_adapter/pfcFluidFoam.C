@@ -38,6 +38,7 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "couplingMonitor.H"
 #include "meshQuality.H"
 #include "explicitDragLimit.H"
+#include "linearSolveCheck.H"
 #include "particleCoupling.H"
 #include "pfc/client/participant.hpp"
 #include "pfc/core/exit_codes.hpp"
