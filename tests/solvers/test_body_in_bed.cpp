@@ -68,7 +68,8 @@ std::vector<double> read_numbers(const fs::path& file, const std::string& after 
   }
   std::smatch m;
   const std::string rest = text.substr(start);
-  if (!std::regex_search(rest, m, std::regex(R"(\n(\d+)\s*\n\()"))) throw std::runtime_error(file.string() + ": no list");
+  if (!std::regex_search(rest, m, std::regex(R"(\n(\d+)\s*\n\()")))
+    throw std::runtime_error(file.string() + ": no list");
   std::string body = rest.substr(static_cast<std::size_t>(m.position(0) + m.length(0)));
   for (char& c : body)
     if (c == '(' || c == ')') c = ' ';
@@ -314,7 +315,8 @@ TEST(BodyInBed, GaussianVoidFractionStaysBelowTheCapNextToTheBody) {
   const auto owner = read_numbers(dir / "fluid/constant/polyMesh/owner");
   const std::size_t nf = std::stoul(b[1].str()), start = std::stoul(b[2].str());
   double most = 0;
-  for (std::size_t f = start; f < start + nf; ++f) most = std::max(most, 1 - eps.at(static_cast<std::size_t>(owner[f])));
+  for (std::size_t f = start; f < start + nf; ++f)
+    most = std::max(most, 1 - eps.at(static_cast<std::size_t>(owner[f])));
   std::printf("largest solid fraction in the cells on the cube's surface %.6f\n", most);
   EXPECT_LE(most, cap * (1 + 1e-9));
   EXPECT_GT(most, 0.3) << "the packing reaches the cube";

@@ -279,13 +279,16 @@ TEST(BodyPrescribedMotion, MovingMeshDragEqualsPimpleFoamsInTheBodysFrame) {
   const auto b = run_pfc(still / "case.yaml");
   ASSERT_EQ(b.exit_code, 0) << b.output;
   const double buoyancy = kRho * kG * std::pow(2 * kHalfSide, 3);
-  const double drag_moving = read_csv(moving / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back() - buoyancy;
-  const double drag_static = read_csv(still / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back() - buoyancy;
+  const double drag_moving =
+      read_csv(moving / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back() - buoyancy;
+  const double drag_static =
+      read_csv(still / "fluid/postProcessing/pfc/monitors.csv").column("body_Fz").back() - buoyancy;
   const double drag_pimple = pimple_foam_drag(pimple, end);
-  std::printf("drag at t = %g s: moving mesh %.6e N, static mesh in the body's frame %.6e N (%+.4f%%), "
-              "pimpleFoam in the body's frame %.6e N (moving %+.4f%%)\n",
-              end, drag_moving, drag_static, 100 * (drag_static / drag_moving - 1), drag_pimple,
-              100 * (drag_moving / drag_pimple - 1));
+  std::printf(
+      "drag at t = %g s: moving mesh %.6e N, static mesh in the body's frame %.6e N (%+.4f%%), "
+      "pimpleFoam in the body's frame %.6e N (moving %+.4f%%)\n",
+      end, drag_moving, drag_static, 100 * (drag_static / drag_moving - 1), drag_pimple,
+      100 * (drag_moving / drag_pimple - 1));
   EXPECT_NEAR(drag_moving, drag_static, 1e-3 * drag_static);
   EXPECT_NEAR(drag_moving, drag_pimple, 3e-3 * drag_pimple);
   EXPECT_NEAR(drag_static, drag_pimple, 3e-3 * drag_pimple);
