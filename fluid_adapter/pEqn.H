@@ -25,27 +25,31 @@ const surfaceScalarField Kf
 // The flux without the pressure, plus the transient Rhie-Chow term (ddtCorr),
 // without which the velocity oscillates cell to cell when the inflow changes.
 // On a moving mesh it compares face velocities (Uf), since last step's fluxes
-// crossed faces of another size. The blend of seriesFaceInterpolation.H by the
-// drag's share beta: at beta = 0 (no particles, free gas, a resolved wall) it is
-// pimpleFoam's flux, the face value of a = eps HbyA + K g (the cell's
-// superficial velocity without its pressure gradient) interpolated as one field
-// with the boundary values of U's conditions (HbyA is the wall's velocity on a
-// fixed-value patch and has no normal part on a symmetry plane); at beta = 1 (a
-// packed bed) the series flux K_f (drive_f . S_f), drive = H/eps + g.
-// Why not K_f (drive_f . S_f) at beta = 0 too: a product of two separately
-// interpolated factors changes when the whole flow is seen from a moving frame
-// wherever K varies between cells (a graded mesh), and the boundary cell's own
-// drive on a symmetry plane let fluid through it; the body's drag came out 1.2%
-// higher on the moving mesh than in the body's frame, and 5% above pimpleFoam's
-// (docs/moving-body-mesh.md, "Fluxes").
-const surfaceScalarField allSeries("allSeries", 0*dragShare + dimensionedScalar("one", dimless, 1.0));
+// crossed faces of another size.
 surfaceScalarField qHbyA
 (
     "qHbyA",
-    (1.0 - dragShare)*fvc::flux(voidfraction*HbyA + K*g)
-  + dragShare*Kf*faceDriveFlux(H/voidfraction + g, allSeries)
-  + Kf*(Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI))
+    Kf*(faceDriveFlux(H/voidfraction + g, dragShare) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
 );
+
+// Without particles (one phase, no resistance jumps) the flux without the
+// pressure is pimpleFoam's: the face value of a = eps HbyA + K g (the cell's
+// superficial velocity without its pressure gradient), interpolated as one
+// field, with the boundary values of U's conditions (HbyA is the wall's
+// velocity on a fixed-value patch and has no normal part on a symmetry plane).
+// Why not K_f (drive_f . S_f): a product of two separately interpolated
+// factors changes when the whole flow is seen from a moving frame wherever K
+// varies between cells (a graded mesh), and the boundary cell's own drive on
+// a symmetry plane let fluid through it; the body's drag came out 1.2% higher
+// on the moving mesh than in the body's frame, and 5% above pimpleFoam's
+// (docs/moving-body-mesh.md, "Fluxes"). With particles the blend's linear end
+// is still K_f (drive_f . S_f), which gives a body 6.5% more drag when
+// particles are coupled far from it (tests/solvers/test_body_in_bed.cpp).
+if (!withParticles)
+{
+    qHbyA = fvc::flux(voidfraction*HbyA + K*g)
+          + Kf*(Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI));
+}
 
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity
 // (slip walls) take their superficial flux eps_b U_b . S_b: a fixedFluxPressure
