@@ -36,9 +36,23 @@ inline void edit(const fs::path& p, const std::string& pattern, const std::strin
 }
 
 // A fresh copy of cases/<name> in the temporary folder, without run output.
-inline fs::path copy_case(const std::string& name, const std::string& tag) {
+// An empty temporary folder for a copy of cases/<name>, one per test (`tag`) and process.
+inline fs::path fresh_case_dir(const std::string& name, const std::string& tag) {
   const fs::path dir = fs::temp_directory_path() / ("pfc-" + name + "-" + tag + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
+  return dir;
+}
+
+// A failed test keeps its run folder (and says where) for a look; a passed one removes it.
+inline void keep_if_failed(const fs::path& dir, bool failed, const std::string& label) {
+  if (failed)
+    std::printf("[%s] the run is kept in %s\n", label.c_str(), dir.c_str());
+  else
+    fs::remove_all(dir);
+}
+
+inline fs::path copy_case(const std::string& name, const std::string& tag) {
+  const fs::path dir = fresh_case_dir(name, tag);
   fs::copy(fs::path(PFC_SOURCE_DIR) / "cases" / name, dir, fs::copy_options::recursive);
   fs::remove_all(dir / "run");
   return dir;
@@ -51,8 +65,7 @@ inline fs::path copy_case(const std::string& name, const std::string& tag) {
 inline fs::path copy_case_inputs(const std::string& name, const std::string& tag,
                                  std::initializer_list<const char*> top_files) {
   const fs::path src = fs::path(PFC_SOURCE_DIR) / "cases" / name;
-  const fs::path dir = fs::temp_directory_path() / ("pfc-" + name + "-" + tag + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = fresh_case_dir(name, tag);
   fs::create_directories(dir / "dem");
   fs::create_directories(dir / "fluid" / "constant");
   for (const char* f : top_files) fs::copy_file(src / f, dir / f);

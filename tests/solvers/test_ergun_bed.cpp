@@ -28,8 +28,5 @@ TEST(ErgunBed, PressureDropFollowsErgunThenCarriesTheBed) {
   EXPECT_LE(below, 5.0) << "largest error of the pressure drop against Ergun below U_mf [%]";
   EXPECT_NEAR(plateau, 1.0, 0.03) << "pressure drop above U_mf over the bed's buoyant weight";
   EXPECT_EQ(check.exit_code, 0) << report;
-  if (HasFailure())
-    std::printf("[ergun_bed] the run is kept in %s\n", dir.c_str());
-  else
-    fs::remove_all(dir);
+  keep_if_failed(dir, HasFailure(), "ergun_bed");
 }

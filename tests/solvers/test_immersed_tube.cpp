@@ -36,8 +36,7 @@ namespace {
 // dictionaries; no output of earlier runs.
 fs::path copy_tube_case(const std::string& name, const std::string& tag) {
   const fs::path src = fs::path(PFC_SOURCE_DIR) / "cases" / name;
-  const fs::path dir = fs::temp_directory_path() / ("pfc-" + name + "-" + tag + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = fresh_case_dir(name, tag);
   const auto copy_files = [&](const fs::path& from, const fs::path& to, auto keep) {
     fs::create_directories(to);
     for (const auto& e : fs::directory_iterator(from))
@@ -57,13 +56,6 @@ fs::path copy_tube_case(const std::string& name, const std::string& tag) {
   for (const char* script : {"check", "mesh/make_blockmesh.py", "dem/make_tube_stl.py"})
     fs::permissions(dir / script, fs::perms::owner_exec, fs::perm_options::add);
   return dir;
-}
-
-void keep_or_remove(const fs::path& dir, bool failed) {
-  if (failed)
-    std::printf("[immersed_tube] the run is kept in %s\n", dir.c_str());
-  else
-    fs::remove_all(dir);
 }
 
 }  // namespace
@@ -86,7 +78,7 @@ TEST(ImmersedTubeFixed, ShortRunBalancesAndTheFlowDividesAroundTheTube) {
   const double gaps = number_after(report, R"(in the gaps beside it ([0-9.]+) m/s)");
   EXPECT_LT(below, gaps) << "Fig. 11a: the particles below the tube move slower than those in the gaps";
   EXPECT_EQ(check.exit_code, 0) << report;
-  keep_or_remove(dir, HasFailure());
+  keep_if_failed(dir, HasFailure(), "immersed_tube");
 }
 
 TEST(ImmersedTubeFree, ShortRunTheTubeSinksIntoTheBed) {
@@ -106,7 +98,7 @@ TEST(ImmersedTubeFree, ShortRunTheTubeSinksIntoTheBed) {
   EXPECT_LE(std::abs(number_after(report, R"(gas momentum: .*? mean ([-+0-9.]+) W)")), 0.01);
   EXPECT_GE(number_after(report, R"(it went ([0-9.]+) mm down)"), 5.0);
   EXPECT_EQ(check.exit_code, 0) << report;
-  keep_or_remove(dir, HasFailure());
+  keep_if_failed(dir, HasFailure(), "immersed_tube");
 }
 
 TEST(ImmersedTubeFree, WithoutParticlesTheTubeFallsAndTheMeshFollows) {
@@ -125,5 +117,5 @@ TEST(ImmersedTubeFree, WithoutParticlesTheTubeFallsAndTheMeshFollows) {
   EXPECT_LE(number_after(report, R"(without wall contact ([-+0-9.eE]+) m g dt)"), 1e-6);
   EXPECT_GT(number_after(report, R"(largest upward speed after the contact ([0-9.]+) m/s)"), 0.5);
   EXPECT_EQ(check.exit_code, 0) << report;
-  keep_or_remove(dir, HasFailure());
+  keep_if_failed(dir, HasFailure(), "immersed_tube");
 }

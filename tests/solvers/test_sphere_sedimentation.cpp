@@ -27,10 +27,7 @@ TEST(SphereSedimentation, ShortE4FallFollowsTheMeasuredVelocity) {
   const double worst = number_after(report, R"(largest error ([-+0-9.]+)%)");
   EXPECT_LE(std::abs(worst), 10.0) << "largest velocity error against the measured E4 points [%]";
   EXPECT_EQ(check.exit_code, 0) << report;
-  if (HasFailure())
-    std::printf("[sphere_sedimentation] the run is kept in %s\n", dir.c_str());
-  else
-    fs::remove_all(dir);
+  keep_if_failed(dir, HasFailure(), "sphere_sedimentation");
 }
 
 // A sphere of density 96 kg/m3 in the E4 oil (960): density ratio 0.1, added
@@ -46,8 +43,5 @@ TEST(SphereSedimentation, LightBodyStopsNamingTheGrowingAcceleration) {
   EXPECT_NE(run.output.find("acceleration"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("sync point"), std::string::npos) << run.output;
   EXPECT_EQ(run.output.find("nan"), std::string::npos) << run.output;
-  if (HasFailure())
-    std::printf("[sphere_sedimentation] the run is kept in %s\n", dir.c_str());
-  else
-    fs::remove_all(dir);
+  keep_if_failed(dir, HasFailure(), "sphere_sedimentation");
 }
