@@ -26,12 +26,9 @@ const surfaceScalarField Kf
 // without which the velocity oscillates cell to cell when the inflow changes.
 // On a moving mesh it compares face velocities (Uf), since last step's fluxes
 // crossed faces of another size.
-surfaceScalarField qHbyA
-(
-    "qHbyA",
-    Kf*(faceDriveFlux(H/voidfraction + g, dragShare) + (Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)))
-);
+const surfaceScalarField ddtCorrFlux(Kf*(Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)));
 
+// With particles: K_f (drive_f . S_f), drive = H/eps + g, with the blended drive.
 // Without particles (one phase, no resistance jumps) the flux without the
 // pressure is pimpleFoam's: the face value of a = eps HbyA + K g (the cell's
 // superficial velocity without its pressure gradient), interpolated as one
@@ -45,11 +42,12 @@ surfaceScalarField qHbyA
 // (docs/moving-body-mesh.md, "Fluxes"). With particles the blend's linear end
 // is still K_f (drive_f . S_f), which gives a body 6.5% more drag when
 // particles are coupled far from it (tests/solvers/test_body_in_bed.cpp).
-if (!withParticles)
-{
-    qHbyA = fvc::flux(voidfraction*HbyA + K*g)
-          + Kf*(Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI));
-}
+surfaceScalarField qHbyA
+(
+    "qHbyA",
+    (withParticles ? Kf*faceDriveFlux(H/voidfraction + g, dragShare) : fvc::flux(voidfraction*HbyA + K*g))
+  + ddtCorrFlux
+);
 
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity
 // (slip walls) take their superficial flux eps_b U_b . S_b: a fixedFluxPressure
