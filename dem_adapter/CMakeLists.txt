@@ -10,8 +10,8 @@ target_include_directories(pfc_dem_script PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pfc_dem_script PUBLIC pfc_core)
 
 add_executable(pfc-liggghts main.cpp liggghts_session.cpp window_timings.cpp particle_ledger.cpp blowup_guard.cpp
-  body_wall_mesh.cpp body_coupling.cpp rigid_motion.cpp closed_surface.cpp)
-target_link_libraries(pfc-liggghts PRIVATE pfc_dem_script pfc_client LIGGGHTS::liggghts CLI11::CLI11 Eigen3::Eigen)
+  body_wall_mesh.cpp body_coupling.cpp rigid_motion.cpp closed_surface.cpp hosted_body.cpp)
+target_link_libraries(pfc-liggghts PRIVATE pfc_dem_script pfc_client pfc_rigidbody LIGGGHTS::liggghts CLI11::CLI11 Eigen3::Eigen)
 
 # A test participant (fluid role): Stokes drag and buoyancy on each particle of
 # particle_state, for checking pfc-liggghts against analytic settling velocities.

@@ -28,11 +28,16 @@ Matrix3d rotation_about(const Vector3d& rotation_vector) {
 
 BodyCoupling::BodyCoupling(BodyWallMesh& mesh, Options options) : mesh_(mesh), options_(std::move(options)) {
   c0_ = mesh_.reference_point();
-  if (options_.move) mesh_.install_movers();
+  PFC_ASSERT(!(options_.move && options_.hosted), "the body mesh {} both follows a body and hosts it",
+             mesh_.context().fix);
+  if (!options_.hosted) options_.chunk_steps = options_.substeps;
+  PFC_ASSERT(options_.chunk_steps > 0 && options_.substeps % options_.chunk_steps == 0,
+             "{} DEM steps per chunk do not divide the window's {}", options_.chunk_steps, options_.substeps);
+  if (options_.move || options_.hosted) mesh_.install_movers();
   // fix ave/time averages over the N steps that end at multiples of N.
-  averaged_ = options_.send_forces && mesh_.step() % options_.substeps == 0;
-  if (averaged_) mesh_.average_force_over(options_.substeps);
-  if (options_.move || averaged_) mesh_.setup();
+  averaged_ = measures_forces() && mesh_.step() % options_.chunk_steps == 0;
+  if (averaged_) mesh_.average_force_over(options_.chunk_steps);
+  if (options_.move || options_.hosted || averaged_) mesh_.setup();
   if (options_.pose_file.empty()) return;
   file_ = std::fopen(options_.pose_file.c_str(), "w");
   if (!file_)
@@ -56,9 +61,9 @@ RigidPose BodyCoupling::measured(double& residual) const {
 void BodyCoupling::start_window(const pfc::client::Participant& p, const pfc::client::Window& w) {
   sum_.fill(0);
   summed_ = 0;
-  PFC_ASSERT(!averaged_ || mesh_.step() % options_.substeps == 0,
-             "window {} starts at DEM step {}, not a multiple of its {} steps", w.index, mesh_.step(),
-             options_.substeps);
+  PFC_ASSERT(!averaged_ || mesh_.step() % options_.chunk_steps == 0,
+             "window {} starts at DEM step {}, not a multiple of its chunks' {} steps", w.index, mesh_.step(),
+             options_.chunk_steps);
   const double* k = nullptr;
   if (options_.move) {
     const auto& ctx = mesh_.context();
@@ -123,21 +128,69 @@ void BodyCoupling::start(const pfc::client::Participant& p, const pfc::client::W
   write_row(-1, w.time, start, 0, {});
 }
 
+void BodyCoupling::start_hosted(const Vector3d& x, const Quaterniond& q) {
+  PFC_ASSERT(options_.hosted && !started_, "start_hosted on mesh {}", mesh_.context().fix);
+  const auto& ctx = mesh_.context();
+  body_start_ = q.normalized().toRotationMatrix();
+  const double tolerance = kReferencePointTolerance * mesh_.size();
+  if ((c0_ - x).norm() > tolerance)
+    throw UserError(fmt::format(
+        "participant '{}': the body mesh `{}` ({} in {}) has its reference point at {:.9g} {:.9g} {:.9g} m, but "
+        "the body's centre of mass at the start (its input file, --body-dynamics) is {:.9g} {:.9g} {:.9g} m, "
+        "{:.3g} m away (tolerance {:.3g} m, 1e-3 of the mesh's size): set `reference_point {:.9g} {:.9g} {:.9g}` "
+        "in that line, and place the STL {} so that the body's centre of mass is there; or correct the body's "
+        "position in its input",
+        ctx.participant, ctx.fix, ctx.where, ctx.script, c0_.x(), c0_.y(), c0_.z(), x.x(), x.y(), x.z(),
+        (c0_ - x).norm(), tolerance, x.x(), x.y(), x.z(), ctx.stl));
+}
+
+void BodyCoupling::move_to(const Vector3d& x, const Quaterniond& q, int steps) {
+  PFC_ASSERT(options_.hosted, "move_to on mesh {}, which follows a body", mesh_.context().fix);
+  target_.c = x;
+  target_.R = q.normalized().toRotationMatrix() * body_start_.transpose();
+  double residual = 0;
+  mesh_.set_rates(rates_between(measured(residual), target_, steps, options_.dem_dt));
+}
+
+std::array<double, 6> BodyCoupling::finish_chunk(int steps) {
+  std::array<double, 6> mean{};
+  if (averaged_) {
+    PFC_ASSERT(steps == options_.chunk_steps, "a chunk of {} steps, fix ave/time averages {}", steps,
+               options_.chunk_steps);
+    mean = mesh_.mean_force_and_torque();
+  } else {
+    PFC_ASSERT(chunk_summed_ == steps, "chunk of {} steps summed {}", steps, chunk_summed_);
+    for (std::size_t i = 0; i < 6; ++i) mean[i] = chunk_sum_[i] / steps;
+  }
+  for (std::size_t i = 0; i < 6; ++i) sum_[i] += mean[i] * steps;
+  summed_ += steps;
+  chunk_sum_.fill(0);
+  chunk_summed_ = 0;
+  return mean;
+}
+
 void BodyCoupling::after_step() {
+  // Hosted, the chunk's sum; finish_chunk adds it to the window's.
   const auto f = mesh_.force_and_torque();
-  for (std::size_t i = 0; i < 6; ++i) sum_[i] += f[i];
-  ++summed_;
+  auto& sum = options_.hosted ? chunk_sum_ : sum_;
+  for (std::size_t i = 0; i < 6; ++i) sum[i] += f[i];
+  ++(options_.hosted ? chunk_summed_ : summed_);
 }
 
 std::array<double, 6> BodyCoupling::finish_window(const pfc::client::Window& w) {
   std::array<double, 6> mean{};
-  if (averaged_)
-    mean = mesh_.mean_force_and_torque();
-  else if (summed_ > 0)
+  if (options_.hosted) {
+    // finish_chunk added each chunk's mean x its steps.
+    PFC_ASSERT(summed_ == w.substeps, "window {}: {} of {} steps in the force's mean", w.index, summed_, w.substeps);
     for (std::size_t i = 0; i < 6; ++i) mean[i] = sum_[i] / summed_;
+  } else if (averaged_) {
+    mean = mesh_.mean_force_and_torque();
+  } else if (summed_ > 0) {
+    for (std::size_t i = 0; i < 6; ++i) mean[i] = sum_[i] / summed_;
+  }
   double residual = 0;
   const RigidPose pose = measured(residual);
-  if (options_.move) {
+  if (options_.move || options_.hosted) {
     const double offset =
         std::max((pose.c - target_.c).norm(), rotation_angle(pose.R * target_.R.transpose()) * mesh_.size());
     largest_offset_ = std::max(largest_offset_, offset);
@@ -154,8 +207,9 @@ void BodyCoupling::write_row(long long window, double time, const RigidPose& pos
   const Vector3d ref = mesh_.reference_point();
   const Quaterniond q(Matrix3d(pose.R * body_start_));
   const Vector3d node = mesh_.nodes().front();
-  const double offset_position = options_.move && window >= 0 ? (pose.c - target_.c).norm() : 0.0;
-  const double offset_angle = options_.move && window >= 0 ? rotation_angle(pose.R * target_.R.transpose()) : 0.0;
+  const bool follows = (options_.move || options_.hosted) && window >= 0;
+  const double offset_position = follows ? (pose.c - target_.c).norm() : 0.0;
+  const double offset_angle = follows ? rotation_angle(pose.R * target_.R.transpose()) : 0.0;
   std::fprintf(file_,
                "%lld,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.3e,%.3e,%.3e,%.17g,%.17g,"
                "%.17g,%.17g,%.17g,%.17g\n",

@@ -8,7 +8,9 @@
 //      (blowup_guard.hpp).
 // With --body-mesh NAME, the body is the wall mesh NAME of the script: moved to
 // the received body_kinematics each window, and the particles' force on it sent
-// as contact_forces (body_coupling.hpp).
+// as contact_forces (body_coupling.hpp); with --body-dynamics FILE as well, this
+// program integrates the body itself, sub-cycled with the DEM, and sends
+// body_kinematics (hosted_body.hpp).
 // What the script must contain and what is exchanged: docs/dem-adapter.md.
 #include <fmt/format.h>
 #include <mpi.h>
@@ -26,6 +28,7 @@
 #include "blowup_guard.hpp"
 #include "body_coupling.hpp"
 #include "body_wall_mesh.hpp"
+#include "hosted_body.hpp"
 #include "liggghts_session.hpp"
 #include "particle_ledger.hpp"
 #include "pfc/client/participant.hpp"
@@ -33,6 +36,7 @@
 #include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/fields.hpp"
+#include "pfc/rigidbody/body_config.hpp"
 #include "script_check.hpp"
 #include "window_timings.hpp"
 
@@ -44,6 +48,7 @@ using pfc::dem::Liggghts;
 using pfc::dem::TagArray;
 using pfc::dem::WindowTimings;
 using pfc::protocol::fields::BodyKinematics;
+using pfc::protocol::fields::BodyTraction;
 using pfc::protocol::fields::ContactForces;
 using pfc::protocol::fields::ParticleDragImplicit;
 using pfc::protocol::fields::ParticleForces;
@@ -181,12 +186,44 @@ CaseEntry case_entry(const std::optional<pfc::client::ConnectOptions>& connect) 
 }
 
 // The body's fields follow the case file: the mesh moves if the participant
-// needs body_kinematics, and contact_forces go out if it offers them. Without
-// the fluid's particle_forces in its needs, a DEM with a body has no fluid.
-void body_fields(const CaseEntry& entry, const std::string& body_mesh, const std::string& case_file,
-                 const std::string& participant, std::vector<std::string>& offers, std::vector<std::string>& needs) {
+// needs body_kinematics, and contact_forces go out if it offers them; hosting
+// the body (--body-dynamics), it offers body_kinematics and may need
+// body_traction. Without the fluid's particle_forces in its needs, a DEM with
+// a body has no fluid.
+void body_fields(const CaseEntry& entry, const std::string& body_mesh, const std::string& body_dynamics,
+                 const std::string& case_file, const std::string& participant, std::vector<std::string>& offers,
+                 std::vector<std::string>& needs) {
   const bool kinematics = entry.needs_field(BodyKinematics::name);
   const bool forces = entry.offers_field(ContactForces::name);
+  const bool hosts = entry.offers_field(BodyKinematics::name);
+  const bool traction = entry.needs_field(BodyTraction::name);
+  const auto refuse = [&](const std::string& why) {
+    // Connects as the case file says, to report this.
+    offers = entry.offers;
+    needs = entry.needs;
+    throw UserError(fmt::format("{}: participant '{}' {}", case_file, participant, why));
+  };
+  if (entry.found && !body_dynamics.empty() && !hosts)
+    refuse(
+        fmt::format("has --body-dynamics {} (pfc-liggghts integrates the body) but does not offer {}: add {} to "
+                    "its offers, and take it from the fluid's and body's participants",
+                    body_dynamics, BodyKinematics::name, BodyKinematics::name));
+  if ((hosts || traction) && body_dynamics.empty())
+    refuse(
+        fmt::format("{} {}, which pfc-liggghts does only when it integrates the body: add `--body-dynamics "
+                    "BODY.yaml` (the body's input file, as for pfc-rigidbody) and `--body-mesh NAME` to its args, "
+                    "or leave the body to a pfc-rigidbody participant",
+                    hosts ? "offers" : "needs", hosts ? BodyKinematics::name : BodyTraction::name));
+  if (hosts && kinematics)
+    refuse(
+        fmt::format("both offers and needs {}: integrating the body (--body-dynamics), it moves its mesh itself; "
+                    "remove {} from its needs",
+                    BodyKinematics::name, BodyKinematics::name));
+  if (body_mesh.empty() && !body_dynamics.empty())
+    refuse(
+        fmt::format("has --body-dynamics {} but no --body-mesh NAME: name the body's `fix NAME all "
+                    "mesh/surface/stress ...` of the LIGGGHTS script",
+                    body_dynamics));
   if (body_mesh.empty()) {
     if (!kinematics && !forces) return;
     // Connects as the case file says, to report this.
@@ -201,7 +238,9 @@ void body_fields(const CaseEntry& entry, const std::string& body_mesh, const std
   if (!entry.found) return;
   if (!entry.needs_field(ParticleForces::name)) needs.clear();
   if (kinematics) needs.push_back(BodyKinematics::name);
+  if (traction) needs.push_back(BodyTraction::name);
   if (forces) offers.push_back(ContactForces::name);
+  if (hosts) offers.push_back(BodyKinematics::name);
 }
 
 const char* kind_of(double v) { return std::isnan(v) ? "NaN" : "Inf"; }
@@ -211,7 +250,7 @@ class DemAdapter {
   DemAdapter(Participant& participant, Liggghts& lmp, const std::string& script, Coupling coupling, bool remove_outside,
              const pfc::client::ConnectOptions& connect, double chunk_seconds, const std::string& timings_file,
              pfc::dem::LostParticles lost_particles, double max_speed, pfc::dem::BodyWallMesh* body_mesh,
-             pfc::dem::BodyCoupling* body)
+             pfc::dem::BodyCoupling* body, pfc::dem::HostedBody* hosted)
       : p_(participant),
         lmp_(lmp),
         script_(script),
@@ -223,6 +262,7 @@ class DemAdapter {
                exit_report().needs.end()),
         body_mesh_(body_mesh),
         body_(body),
+        hosted_(hosted),
         ledger_({p_.name(), script, lmp.box(), p_.welcome().window}, lost_particles),
         guard_({p_.name(), implicit() ? "implicit" : "explicit", lmp.box(), p_.welcome().window, lmp.timestep()},
                max_speed) {
@@ -277,10 +317,15 @@ class DemAdapter {
       if (windows_ == 0) start_ledger(w);
       apply_received(w);
       if (body_) body_->start_window(p_, w);
+      if (hosted_) hosted_->start_window(p_, w);
       t.seconds_adapter += seconds_since(t0);
-      run_substeps(w.substeps, t);
+      if (hosted_)
+        run_chunks_with_body(w.substeps, t);
+      else
+        run_substeps(w.substeps, t);
       t0 = Clock::now();
       if (body_) send_contact_forces(w);
+      if (hosted_) hosted_->finish_window(p_);
       gather_state(w);
       guard_.check(sent_rows(), w.index, w.time);
       ledger_.update(sent_rows(), w.index, w.time);
@@ -305,6 +350,10 @@ class DemAdapter {
     if (body_ && body_mesh_)
       std::printf("pfc-liggghts '%s': body mesh %s: largest offset from the body's pose at a window's end %.3g m\n",
                   p_.name().c_str(), body_mesh_->context().fix.c_str(), body_->largest_offset());
+    if (hosted_)
+      std::printf("pfc-liggghts '%s': the body advanced in %llu chunks of %d DEM steps, %llu wall contact steps\n",
+                  p_.name().c_str(), static_cast<unsigned long long>(hosted_->chunks()), hosted_->chunk_steps(),
+                  static_cast<unsigned long long>(hosted_->contact_steps()));
   }
 
  private:
@@ -454,6 +503,37 @@ class DemAdapter {
     p_.write(ContactForces::name, mean.data(), ContactForces::width);
   }
 
+  // The window's DEM steps with the body hosted: chunks of its steps, the body
+  // and its mesh advanced before each, the particles' force on it read after
+  // (hosted_body.hpp); a heartbeat after each chunk.
+  void run_chunks_with_body(int substeps, WindowTimings& t) {
+    const int n = hosted_->chunk_steps();
+    const auto t0 = Clock::now();
+    double in_liggghts = 0;
+    for (int done = 0; done < substeps; done += n) {
+      hosted_->before_chunk(n);
+      const auto run_started = Clock::now();
+      if (body_->per_step()) {
+        for (int s = 0; s < n; ++s) {
+          lmp_.run(1);
+          body_->after_step();
+        }
+        runs_ += static_cast<std::uint64_t>(n);
+      } else {
+        lmp_.run(n);
+        ++runs_;
+      }
+      in_liggghts += seconds_since(run_started);
+      hosted_->after_chunk(body_->finish_chunk(n));
+      p_.heartbeat();
+    }
+    run_seconds_ += in_liggghts;
+    t.seconds_liggghts += in_liggghts;
+    t.seconds_adapter += seconds_since(t0) - in_liggghts;
+    t.dem_steps += substeps;
+    steps_ += substeps;
+  }
+
   // The window's DEM steps, in chunks short enough for a heartbeat in between;
   // one step at a time when the body's force is summed at every step.
   void run_substeps(int substeps, WindowTimings& t) {
@@ -548,6 +628,7 @@ class DemAdapter {
   bool fluid_ = true;                            // needs particle_forces (a DEM with a body may have no fluid)
   pfc::dem::BodyWallMesh* body_mesh_ = nullptr;  // --body-mesh
   pfc::dem::BodyCoupling* body_ = nullptr;
+  pfc::dem::HostedBody* hosted_ = nullptr;  // --body-dynamics
   std::uint64_t removed_ = 0;
   double chunk_seconds_ = 1;
   long long chunk_ = 0;
@@ -592,7 +673,8 @@ int main(int argc, char** argv) {
   bool remove_outside = false;
   double chunk_seconds = 0, max_speed = 0;
   std::string lost_particles = "stop";
-  std::string body_mesh_name, body_pose_file = "pfc-liggghts-body.csv";
+  std::string body_mesh_name, body_pose_file = "pfc-liggghts-body.csv", body_dynamics;
+  int body_chunk_steps = 2;
   app.add_option("--script", script, "LIGGGHTS input script (relative to the working directory)")->required();
   app.add_option("--coupling", coupling_name,
                  "explicit: the fluid sends particle_forces, applied by fix couple/cfd/force; implicit: it also sends "
@@ -624,6 +706,14 @@ int main(int argc, char** argv) {
                  "the body's wall mesh: NAME of a `fix NAME all mesh/surface/stress file X.stl ... reference_point X Y "
                  "Z` in the script; moved to the body's pose each window if the participant needs body_kinematics, "
                  "the particles' force on it sent if it offers contact_forces");
+  app.add_option("--body-dynamics", body_dynamics,
+                 "integrate the body here, sub-cycled with the DEM: its input file (YAML, as pfc-rigidbody's "
+                 "--input; docs/rigidbody-service.md); the participant offers body_kinematics and needs "
+                 "body_traction, and needs --body-mesh");
+  app.add_option("--body-chunk-steps", body_chunk_steps,
+                 "with --body-dynamics: DEM steps per body step; the particles' force on the body reaches it one "
+                 "chunk later (default 2; a divisor of the window's DEM steps)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--body-pose-file", body_pose_file,
                  "CSV of the body mesh's pose and the force sent, one row per window (default "
                  "pfc-liggghts-body.csv in the working directory; none: no file)");
@@ -652,8 +742,18 @@ int main(int argc, char** argv) {
     const CaseEntry entry = case_entry(report.connect);
     // The fields first: a report of what follows connects with them.
     if (report.connect)
-      body_fields(entry, body_mesh_name, report.connect->case_file, report.connect->participant, report.offers,
-                  report.needs);
+      body_fields(entry, body_mesh_name, body_dynamics, report.connect->case_file, report.connect->participant,
+                  report.offers, report.needs);
+    // The body's input, before LIGGGHTS runs: its errors show at once.
+    std::optional<pfc::rigidbody::BodyConfig> body_config;
+    if (!body_dynamics.empty()) {
+      if (body_mesh_name.empty())
+        throw UserError(
+            fmt::format("--body-dynamics {} needs --body-mesh NAME: the body's `fix NAME all "
+                        "mesh/surface/stress ...` of the LIGGGHTS script {}",
+                        body_dynamics, script));
+      body_config = pfc::rigidbody::load_body_config(body_dynamics);
+    }
     pfc::dem::check_script(script, {coupling, entry.substeps});
     std::optional<pfc::dem::BodyMeshCommand> body_command;
     if (!body_mesh_name.empty()) {
@@ -674,6 +774,11 @@ int main(int argc, char** argv) {
           "remove that move/mesh fix, or {} from the participant's needs in the case file for a mesh the script moves",
           body_command->mover, body_mesh_name, report.connect->participant, BodyKinematics::name,
           BodyKinematics::name));
+    if (body_config && body_command && !body_command->mover.empty())
+      throw UserError(
+          fmt::format("{}: the script moves the body mesh `{}` itself, but --body-dynamics {} integrates "
+                      "the body and moves its mesh: remove that move/mesh fix",
+                      body_command->mover, body_mesh_name, body_dynamics));
     if (!check_only && !report.connect)
       throw UserError(
           fmt::format("the script {} passed the checks, but PFC_PARTICIPANT is not set: pfc-liggghts is a "
@@ -702,15 +807,26 @@ int main(int argc, char** argv) {
     // 3. Connect, check the timestep against the window, couple.
     report.activity = "while connecting";
     report.participant = std::make_unique<Participant>(kRole, report.offers, report.needs, *report.connect);
+    const int substeps = report.participant->welcome().substeps;
+    if (body_config && substeps % body_chunk_steps != 0)
+      throw UserError(fmt::format(
+          "participant '{}': --body-chunk-steps {} does not divide the window's {} DEM steps: give a divisor of {}",
+          report.participant->name(), body_chunk_steps, substeps, substeps));
     std::optional<pfc::dem::BodyCoupling> body;
     if (body_mesh)
       body.emplace(*body_mesh, pfc::dem::BodyCoupling::Options{
                                    body_moves, body_forces, body_pose_file == "none" ? std::string() : body_pose_file,
-                                   report.participant->welcome().substeps, lmp.timestep()});
+                                   body_config.has_value(), substeps, body_chunk_steps, lmp.timestep()});
+    std::optional<pfc::dem::HostedBody> hosted;
+    if (body_config)
+      hosted.emplace(*body_config, *body,
+                     std::find(report.needs.begin(), report.needs.end(), BodyTraction::name) != report.needs.end(),
+                     body_chunk_steps, lmp.timestep());
     DemAdapter adapter(*report.participant, lmp, script, coupling, remove_outside, *report.connect, chunk_seconds,
                        timings_file == "none" ? std::string() : timings_file,
                        lost_particles == "warn" ? pfc::dem::LostParticles::warn : pfc::dem::LostParticles::stop,
-                       max_speed, body_mesh ? &*body_mesh : nullptr, body ? &*body : nullptr);
+                       max_speed, body_mesh ? &*body_mesh : nullptr, body ? &*body : nullptr,
+                       hosted ? &*hosted : nullptr);
     adapter.check_timestep();
     adapter.run();
     g_liggghts_running = false;

@@ -21,6 +21,7 @@
 #include "pfc/rigidbody/body_config.hpp"
 #include "pfc/rigidbody/body_simulation.hpp"
 #include "pfc/rigidbody/instability_guard.hpp"
+#include "pfc/rigidbody/kinematics_row.hpp"
 #include "pfc/rigidbody/received_forces.hpp"
 #include "pfc/rigidbody/trajectory_writer.hpp"
 
@@ -40,21 +41,8 @@ Wrench received(const pfc::client::Participant& p, const std::vector<std::string
 }
 
 void send(pfc::client::Participant& p, const pfc::rigidbody::RigidState& s) {
-  double row[BodyKinematics::width];
-  row[BodyKinematics::x] = s.x.x();
-  row[BodyKinematics::y] = s.x.y();
-  row[BodyKinematics::z] = s.x.z();
-  row[BodyKinematics::q0] = s.q.w();
-  row[BodyKinematics::q1] = s.q.x();
-  row[BodyKinematics::q2] = s.q.y();
-  row[BodyKinematics::q3] = s.q.z();
-  row[BodyKinematics::vx] = s.v.x();
-  row[BodyKinematics::vy] = s.v.y();
-  row[BodyKinematics::vz] = s.v.z();
-  row[BodyKinematics::wx] = s.w.x();
-  row[BodyKinematics::wy] = s.w.y();
-  row[BodyKinematics::wz] = s.w.z();
-  p.write(BodyKinematics::name, row, BodyKinematics::width);
+  const auto row = pfc::rigidbody::kinematics_row(s);
+  p.write(BodyKinematics::name, row.data(), row.size());
 }
 
 // What this participant exchanges: the case file's entry for it, checked
@@ -150,7 +138,7 @@ int main(int argc, char** argv) {
       // fluid's history force remembers it for the rest of the run); the fluid
       // holds the body for that window instead: no acceleration, gravity
       // balanced, the initial velocities kept.
-      if (fluid_coupled && !participant->has(BodyTraction::name)) fluid.force = -config.mass.mass * config.gravity;
+      if (fluid_coupled && !participant->has(BodyTraction::name)) fluid = body.fluid_holding_the_body();
       const Wrench dem = received(*participant, needs, ContactForces::name);
       if (fluid_coupled) guard.check(w.index, body.fluid_acceleration(fluid));
       body.advance(w.length, w.substeps, fluid, dem);

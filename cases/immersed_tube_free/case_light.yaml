@@ -6,7 +6,7 @@
 pfc_case: 1
 name: immersed_tube_free_light
 time:
-  window: 5.0e-4               # one fluid step, 100 DEM steps, 5 body steps [s]
+  window: 5.0e-4               # one fluid step, 100 DEM steps, 10 body steps [s]
   end: 0.2
 transport:
   type: zmq
@@ -14,30 +14,24 @@ transport:
   connect_timeout: 300
 scheme:
   type: serial_staggered
-  order: [body, dem, fluid]    # as case.yaml
+  order: [dem, fluid]          # as case.yaml
 trace:
   enabled: false
 participants:
-  - name: body
-    role: body
-    executable: ${pfc_bin}/pfc-rigidbody
-    args: [--input, body_light.yaml]
-    setup: ["sed -e 's/trajectory: trajectory.csv/trajectory: trajectory_light.csv/' -e 's/density: 1000 /density: 100 /' body.yaml > body_light.yaml"]
-    dt: 1.0e-4
-    offers: [body_kinematics]
-    needs: [body_traction, contact_forces]
   - name: dem
     role: dem
     executable: ${pfc_bin}/pfc-liggghts
-    args: [--script, in_settled.liggghts, --body-mesh, tube, --log, log_light.liggghts,
+    args: [--script, in_settled.liggghts, --body-mesh, tube, --body-dynamics, ../body_light.yaml,
+           --body-pose-file, pfc-liggghts-body_light.csv, --log, log_light.liggghts,
            --screen, screen_light.liggghts, --timings, pfc-liggghts-timings_light.csv]
     working_directory: dem
     env: ["PFC_DEM_TAG=_light"]
     setup: ["test -f settled.restart || { echo 'dem/settled.restart is missing: run case.yaml first, its DEM script settles the bed and writes it' >&2; exit 1; }",
+            "sed -e 's/trajectory: trajectory.csv/trajectory: trajectory_light.csv/' -e 's/density: 1000 /density: 100 /' ../body.yaml > ../body_light.yaml",
             "rm -rf post_light bed_light.txt", "./make_tube_stl.py"]
     dt: 5.0e-6
-    offers: [particle_state, contact_forces]
-    needs: [particle_forces, body_kinematics]
+    offers: [particle_state, body_kinematics]
+    needs: [particle_forces, body_traction]
   - name: fluid
     role: fluid
     executable: ${pfc_bin}/pfcFluidFoam

@@ -39,7 +39,15 @@ SceneDescription describe_scene(const CaseConfig& config) {
 
   const bool body_forces_offered =
       offered(config, fields::BodyTraction::name) || offered(config, fields::ContactForces::name);
-  if (!body && !body_forces_offered) {
+  const FieldConfig* kinematics = nullptr;
+  for (const auto& f : config.fields)
+    if (f.name == fields::BodyKinematics::name) kinematics = &f;
+  if (!body && kinematics) {
+    // Another participant integrates the body (pfc-liggghts --body-dynamics,
+    // sub-cycled with its DEM steps).
+    scene.present.push_back(fmt::format("a moving body (integrated by {})", kinematics->producer));
+    scene.left_out.push_back(fmt::format("no rigid-body process: {} integrates the body", kinematics->producer));
+  } else if (!body && !body_forces_offered) {
     scene.left_out.push_back("no body: no rigid-body process, no body fields, static fluid mesh");
   } else if (!body) {
     // The fluid or the DEM holds a body that nothing moves: its forces are

@@ -70,13 +70,31 @@ void BodySimulation::step(double h) {
 }
 
 void BodySimulation::advance(double length, int steps, const Wrench& fluid, const Wrench& dem) {
-  PFC_ASSERT(steps > 0 && length > 0, "advance({}, {})", length, steps);
-  fluid_ = fluid;
-  dem_ = dem;
+  begin_window();
+  advance_part(length, steps, fluid, dem);
+}
+
+void BodySimulation::begin_window() {
   wall_impulse_ = Wrench{};
-  interval_ = length;
+  dem_impulse_ = Wrench{};
+  interval_ = 0;
   overlap_max_ = 0;
   contact_time_ = 0;
+}
+
+Wrench BodySimulation::fluid_holding_the_body() const {
+  Wrench w;
+  w.force = -config_.mass.mass * config_.gravity;
+  return w;
+}
+
+void BodySimulation::advance_part(double length, int steps, const Wrench& fluid, const Wrench& dem) {
+  PFC_ASSERT(steps > 0 && length > 0, "advance_part({}, {})", length, steps);
+  fluid_ = fluid;
+  dem_ = dem;
+  interval_ += length;
+  dem_impulse_.force += length * dem.force;
+  dem_impulse_.torque += length * dem.torque;
   const WrenchFunction f = [this](const RigidState& s, double t, double h) { return wrench(s, t, h); };
   integrator_.restart(state_, t_, f);  // the received forces changed
   const double h = length / steps;
@@ -123,8 +141,9 @@ TrajectoryRow BodySimulation::row() const {
   r.v = s.v;
   r.w = s.w;
   r.fluid = fluid_;
-  r.dem = dem_;
   if (interval_ > 0) {
+    r.dem.force = dem_impulse_.force / interval_;
+    r.dem.torque = dem_impulse_.torque / interval_;
     r.wall.force = wall_impulse_.force / interval_;
     r.wall.torque = wall_impulse_.torque / interval_;
   }

@@ -6,6 +6,11 @@
 //  - Force: particles resting on a plate held fixed, then moved up with a
 //    constant acceleration a: the window-averaged contact force on the plate
 //    is -m g, then -m (g + a).
+//  - Hosted (--body-dynamics: pfc-liggghts integrates the body, sub-cycled
+//    with the DEM): a heavy plate dropped on a layer of spheres on a floor
+//    comes to rest carried by them (their force = its weight, Newton's first
+//    law) and never rises above its release height (the contacts dissipate);
+//    the mesh is where the body is.
 //  - Bad input: each refused before the first window with one message.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -118,6 +123,7 @@ struct CaseSpec {
   double window = 1e-3, end = 0.01, dem_dt = 1e-5;
   bool contact_forces = false;
   std::string dem_args = "--body-mesh, body";
+  bool hosted = false;  // one participant: pfc-liggghts with --body-dynamics body.yaml
 };
 
 fs::path write_case(const CaseSpec& c) {
@@ -126,6 +132,17 @@ fs::path write_case(const CaseSpec& c) {
   std::ofstream(dir / "body.yaml") << c.body;
   char numbers[256];
   std::snprintf(numbers, sizeof numbers, "time: {window: %.17g, end: %.17g}\n", c.window, c.end);
+  if (c.hosted) {
+    std::ofstream(dir / "case.yaml") << "pfc_case: 1\nname: dem-body-" << c.name << "\n"
+                                     << numbers << "transport: {type: zmq, timeout: 30, connect_timeout: 60}\n"
+                                     << "scheme: {type: serial_staggered, order: [dem]}\n"
+                                     << "participants:\n"
+                                     << "  - {name: dem, role: dem, executable: " << kBin
+                                     << "/pfc-liggghts, args: [--script, in.liggghts, " << c.dem_args
+                                     << "], dt: " << c.dem_dt
+                                     << ", offers: [particle_state, body_kinematics], needs: []}\n";
+    return dir;
+  }
   std::ofstream(dir / "case.yaml") << "pfc_case: 1\nname: dem-body-" << c.name << "\n"
                                    << numbers << "transport: {type: zmq, timeout: 30, connect_timeout: 60}\n"
                                    << "scheme: {type: serial_staggered, order: [body, dem]}\n"
@@ -461,6 +478,122 @@ TEST_F(DemBodyMesh, MeshThatTheScriptMovesItselfIsRefused) {
   expect_in(r.output,
             "in.liggghts:21 (`fix own all move/mesh mesh body linear 0 0 0.01`): the script moves the body "
             "mesh `body` itself, but participant 'dem' needs body_kinematics");
+}
+
+// ---------------------------------------------------------------------------
+// Hosted: a plate of 20 x 20 x 4 mm, 20 times heavier than the 16 spheres of
+// 1 mm under it, which rest on a floor 10 mm above the box's bottom; the plate
+// starts 2 mm above them and may only move along z (constraint line).
+constexpr double kFloor = 0.01, kPlateDensity = 2000, kPlateHalf = 0.002, kDrop = 0.002;
+
+std::string layer_on_floor() {
+  std::ostringstream s;
+  s.precision(17);
+  s << "fix floor all wall/gran model hertz tangential history primitive type 1 zplane " << kFloor << "\n"
+    << "fix gravi all gravity 9.81 vector 0.0 0.0 -1.0\n";
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      s << "create_atoms 1 single " << 0.0455 + 0.003 * i << " " << 0.0455 + 0.003 * j << " " << kFloor + kRadius + 2e-5
+        << " units box\n";
+  s << "set group all diameter " << 2 * kRadius << " density " << kDensity << "\nrun 3000\n";  // at rest
+  return s.str();
+}
+
+struct PlateRun {
+  RunResult run;
+  Csv pose, trajectory;
+};
+
+PlateRun drop_plate(const std::string& name, const std::string& extra_args) {
+  CaseSpec c;
+  c.name = name;
+  c.hosted = true;
+  c.window = 1e-3;
+  c.dem_dt = 1e-5;  // 100 DEM steps per window
+  c.end = 0.5;      // the bounces die out by 0.4 s (the spheres' light mass damps the contacts)
+  const Vec centre = {0.05, 0.05, kFloor + 2 * kRadius + kDrop + kPlateHalf};
+  c.dem_args = "--body-mesh, body, --body-dynamics, body.yaml" + extra_args;
+  c.script = script(c.dem_dt, 100, centre, layer_on_floor());
+  std::ostringstream body;
+  body.precision(17);
+  body << "body: {shape: box, size: [0.02, 0.02, " << 2 * kPlateHalf << "], density: " << kPlateDensity
+       << ", position: [" << centre[0] << ", " << centre[1] << ", " << centre[2] << "]}\n"
+       << "gravity: [0, 0, -9.81]\nconstraint: {type: line, direction: [0, 0, 1]}\n"
+       << "output: {trajectory: trajectory.csv}\n";
+  c.body = body.str();
+  const fs::path dir = write_case(c);
+  write_box_stl(dir / "body.stl", centre, {0.01, 0.01, kPlateHalf});
+  PlateRun r;
+  r.run = run_pfc(dir);
+  if (r.run.exit_code == 0) {
+    r.pose = read_csv(dir / "pfc-liggghts-body.csv");
+    r.trajectory = read_csv(dir / "trajectory.csv");
+  }
+  return r;
+}
+
+TEST_F(DemBodyMesh, HostedPlateComesToRestOnTheParticlesAndNeverRisesAboveItsRelease) {
+  const PlateRun r = drop_plate("hosted-plate", "");
+  ASSERT_EQ(r.run.exit_code, 0) << r.run.output;
+  const double m = kPlateDensity * 0.02 * 0.02 * 2 * kPlateHalf;
+  const Csv& tr = r.trajectory;
+  const Csv& pose = r.pose;
+  ASSERT_EQ(tr.rows.size(), 501u);
+  ASSERT_EQ(pose.rows.size(), tr.rows.size());
+  const double z0 = tr.rows[0][tr.col("z")];
+  double highest_after_contact = -1, mesh_offset = 0, peak = 0, rest_error = 0;
+  bool touched = false;
+  for (std::size_t k = 1; k < tr.rows.size(); ++k) {
+    const auto& row = tr.rows[k];
+    const double fz = row[tr.col("dem_fz")];
+    touched = touched || fz > 0;
+    if (touched) highest_after_contact = std::max(highest_after_contact, row[tr.col("z")]);
+    peak = std::max(peak, fz);
+    for (const char* a : {"x", "y", "z"})
+      mesh_offset = std::max(mesh_offset, std::abs(pose.rows[k][pose.col(a)] - row[tr.col(a)]));
+    // The last 100 ms: at rest on the layer; the particles carry the weight.
+    if (row[tr.col("t")] > 0.4 + 1e-9) {
+      rest_error = std::max(rest_error, std::abs(pose.rows[k][pose.col("Fz")] / (m * kG) - 1));
+      EXPECT_LT(std::abs(row[tr.col("vz")]), 1e-4) << "t = " << row[tr.col("t")];
+    }
+  }
+  std::printf(
+      "[ hosted   ] plate m g = %.4g N dropped %g mm: highest point after the first contact %+.3g mm from its release "
+      "(0 allowed), peak contact force %.1f m g; at rest the particles' force is m g within %.3g%%; mesh to body "
+      "%.2g m\n",
+      m * kG, 1e3 * kDrop, 1e3 * (highest_after_contact - z0), peak / (m * kG), 100 * rest_error, mesh_offset);
+  EXPECT_TRUE(touched);
+  EXPECT_LE(highest_after_contact, z0);
+  EXPECT_LT(rest_error, 5e-3);
+  EXPECT_LT(mesh_offset, 1e-12);
+}
+
+TEST_F(DemBodyMesh, HostedBodyWhereTheMeshIsNotIsRefused) {
+  auto c = bad_case("hosted-elsewhere");
+  c.hosted = true;
+  c.dem_args = "--body-mesh, body, --body-dynamics, body.yaml";
+  c.body = "body: {shape: box, size: [0.01, 0.01, 0.01], density: 1000, position: [0.05, 0.05, 0.06]}\n";
+  const auto r = run_bad(c);
+  expect_in(r.output, "the body's centre of mass at the start (its input file, --body-dynamics) is 0.05 0.05 0.06 m");
+  expect_in(r.output, "set `reference_point 0.05 0.05 0.06` in that line");
+}
+
+TEST_F(DemBodyMesh, HostedChunkThatDoesNotDivideTheWindowIsRefused) {
+  auto c = bad_case("hosted-chunk");
+  c.hosted = true;
+  c.dem_args = "--body-mesh, body, --body-dynamics, body.yaml, --body-chunk-steps, 30";
+  c.body = "body: {shape: box, size: [0.01, 0.01, 0.01], density: 1000, position: [0.05, 0.05, 0.05]}\n";
+  const auto r = run_bad(c);
+  expect_in(r.output, "--body-chunk-steps 30 does not divide the window's 100 DEM steps");
+}
+
+TEST_F(DemBodyMesh, OfferingBodyKinematicsWithoutBodyDynamicsIsRefused) {
+  auto c = bad_case("hosted-no-dynamics");
+  c.hosted = true;
+  const auto r = run_bad(c);
+  expect_in(r.output,
+            "participant 'dem' offers body_kinematics, which pfc-liggghts does only when it integrates the "
+            "body: add `--body-dynamics BODY.yaml`");
 }
 
 TEST_F(DemBodyMesh, BodyKinematicsWithoutABodyMeshIsRefused) {

@@ -8,10 +8,10 @@
 //    window (the gas pays what the particles and the tube get) and the paper's
 //    Fig. 11a (the flow divides around the tube: slow particles below it, fast in the
 //    gaps beside it);
-//  - free tube with particles: pfc-rigidbody + pfc-liggghts (moving the tube's wall
-//    mesh, sending the particles' contact force) + pfcFluidFoam (the mesh moving with
-//    the tube), settling then 0.1 s (about 3 minutes): the mesh follows the tube, the
-//    tube's momentum balances, the contact force arrives intact, the fluid force stays
+//  - free tube with particles: pfc-liggghts (integrating the tube, sub-cycled with the
+//    DEM, and moving its wall mesh) + pfcFluidFoam (the mesh moving with the tube),
+//    settling then 0.1 s (about 3 minutes): the fluid's and the DEM's meshes follow the
+//    tube, the tube's momentum balances, the fluid force stays
 //    below the tube's weight (the paper's Fig. 13d), the gas momentum balances, and the
 //    tube of the particles' density sinks into the bed;
 //  - free tube without particles: pfc-rigidbody + pfcFluidFoam, the mesh moving with
@@ -93,8 +93,9 @@ TEST(ImmersedTubeFree, ShortRunTheTubeSinksIntoTheBed) {
   EXPECT_LT(number_after(report, R"(\|F_fluid\| / m g from the fluid's window 1 on: mean [0-9.]+, largest ([0-9.]+))"),
             1.0)
       << "the paper's Fig. 13d: the fluid force on the tube stays below its weight";
-  EXPECT_LE(number_after(report, R"(used a window later ([-+0-9.eE]+) m g)"), 1e-9)
-      << "contact_forces: the force the tube used against LIGGGHTS' window average";
+  EXPECT_LE(number_after(report, R"(the tube's centre \(trajectory\) at the windows' ends ([-+0-9.eE]+) m)"), 1e-9)
+      << "the DEM's wall mesh is where the tube is";
+  EXPECT_NE(run.output.find("a moving body (integrated by dem)"), std::string::npos) << run.output;
   EXPECT_LE(std::abs(number_after(report, R"(gas momentum: .*? mean ([-+0-9.]+) W)")), 0.01);
   EXPECT_GE(number_after(report, R"(it went ([0-9.]+) mm down)"), 5.0);
   EXPECT_EQ(check.exit_code, 0) << report;

@@ -82,3 +82,12 @@ TEST(Scene, BodyAloneLeavesOutFluidAndParticles) {
   EXPECT_THAT(line, HasSubstr("no particles"));
   EXPECT_THAT(line, HasSubstr("no fluid: no CFD process"));
 }
+
+TEST(Scene, BodyIntegratedByTheDemIsAMovingBodyWithoutRigidBodyProcess) {
+  const auto line =
+      line_of(load_with({{"dem", "dem", "particle_state, body_kinematics", "particle_forces, body_traction"},
+                         {"fluid", "fluid", "particle_forces, body_traction", "particle_state, body_kinematics"}}));
+  EXPECT_THAT(line, HasSubstr("a moving body (integrated by dem)"));
+  EXPECT_THAT(line, HasSubstr("no rigid-body process: dem integrates the body"));
+  EXPECT_THAT(line, Not(HasSubstr("fixed body")));
+}
