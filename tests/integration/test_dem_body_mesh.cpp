@@ -486,7 +486,9 @@ TEST_F(DemBodyMesh, MeshThatTheScriptMovesItselfIsRefused) {
 // starts 2 mm above them and may only move along z (constraint line).
 constexpr double kFloor = 0.01, kPlateDensity = 2000, kPlateHalf = 0.002, kDrop = 0.002;
 
-std::string layer_on_floor() {
+// `settle_steps`: odd, the chunks do not start at multiples of their 2 steps, and
+// pfc-liggghts sums the force step by step instead of LIGGGHTS' fix ave/time.
+std::string layer_on_floor(int settle_steps) {
   std::ostringstream s;
   s.precision(17);
   s << "fix floor all wall/gran model hertz tangential history primitive type 1 zplane " << kFloor << "\n"
@@ -495,7 +497,7 @@ std::string layer_on_floor() {
     for (int j = 0; j < 4; ++j)
       s << "create_atoms 1 single " << 0.0455 + 0.003 * i << " " << 0.0455 + 0.003 * j << " " << kFloor + kRadius + 2e-5
         << " units box\n";
-  s << "set group all diameter " << 2 * kRadius << " density " << kDensity << "\nrun 3000\n";  // at rest
+  s << "set group all diameter " << 2 * kRadius << " density " << kDensity << "\nrun " << settle_steps << "\n";
   return s.str();
 }
 
@@ -504,7 +506,7 @@ struct PlateRun {
   Csv pose, trajectory;
 };
 
-PlateRun drop_plate(const std::string& name, const std::string& extra_args) {
+PlateRun drop_plate(const std::string& name, int settle_steps) {
   CaseSpec c;
   c.name = name;
   c.hosted = true;
@@ -512,8 +514,8 @@ PlateRun drop_plate(const std::string& name, const std::string& extra_args) {
   c.dem_dt = 1e-5;  // 100 DEM steps per window
   c.end = 0.5;      // the bounces die out by 0.4 s (the spheres' light mass damps the contacts)
   const Vec centre = {0.05, 0.05, kFloor + 2 * kRadius + kDrop + kPlateHalf};
-  c.dem_args = "--body-mesh, body, --body-dynamics, body.yaml" + extra_args;
-  c.script = script(c.dem_dt, 100, centre, layer_on_floor());
+  c.dem_args = "--body-mesh, body, --body-dynamics, body.yaml";
+  c.script = script(c.dem_dt, 100, centre, layer_on_floor(settle_steps));
   std::ostringstream body;
   body.precision(17);
   body << "body: {shape: box, size: [0.02, 0.02, " << 2 * kPlateHalf << "], density: " << kPlateDensity
@@ -532,8 +534,8 @@ PlateRun drop_plate(const std::string& name, const std::string& extra_args) {
   return r;
 }
 
-TEST_F(DemBodyMesh, HostedPlateComesToRestOnTheParticlesAndNeverRisesAboveItsRelease) {
-  const PlateRun r = drop_plate("hosted-plate", "");
+void expect_plate_at_rest_below_its_release(const std::string& name, int settle_steps) {
+  const PlateRun r = drop_plate(name, settle_steps);
   ASSERT_EQ(r.run.exit_code, 0) << r.run.output;
   const double m = kPlateDensity * 0.02 * 0.02 * 2 * kPlateHalf;
   const Csv& tr = r.trajectory;
@@ -558,14 +560,24 @@ TEST_F(DemBodyMesh, HostedPlateComesToRestOnTheParticlesAndNeverRisesAboveItsRel
     }
   }
   std::printf(
-      "[ hosted   ] plate m g = %.4g N dropped %g mm: highest point after the first contact %+.3g mm from its release "
+      "[ hosted   ] %s: plate m g = %.4g N dropped %g mm: highest point after the first contact %+.3g mm from its "
+      "release "
       "(0 allowed), peak contact force %.1f m g; at rest the particles' force is m g within %.3g%%; mesh to body "
       "%.2g m\n",
-      m * kG, 1e3 * kDrop, 1e3 * (highest_after_contact - z0), peak / (m * kG), 100 * rest_error, mesh_offset);
+      name.c_str(), m * kG, 1e3 * kDrop, 1e3 * (highest_after_contact - z0), peak / (m * kG), 100 * rest_error,
+      mesh_offset);
   EXPECT_TRUE(touched);
   EXPECT_LE(highest_after_contact, z0);
   EXPECT_LT(rest_error, 5e-3);
   EXPECT_LT(mesh_offset, 1e-12);
+}
+
+TEST_F(DemBodyMesh, HostedPlateComesToRestOnTheParticlesAndNeverRisesAboveItsRelease) {
+  expect_plate_at_rest_below_its_release("hosted-plate", 3000);  // 30 ms: the spheres at rest
+}
+
+TEST_F(DemBodyMesh, HostedPlateWithTheForceSummedStepByStep) {
+  expect_plate_at_rest_below_its_release("hosted-plate-steps", 3001);
 }
 
 TEST_F(DemBodyMesh, HostedBodyWhereTheMeshIsNotIsRefused) {
