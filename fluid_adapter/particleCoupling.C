@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <unordered_map>
 
 #include "meshSearch.H"
 #include "treeDataFace.H"
@@ -162,68 +164,91 @@ void ParticleCoupling::update_void_fraction(Foam::volScalarField& voidfraction, 
 
 // The paper caps the solid fraction at 0.64 and gives the excess to the
 // neighbour cells. Done here on each particle's weights, so the volume and the
-// momentum of every particle stay whole; what moved is reported.
+// momentum of every particle stay whole; what moved is reported. Each pass
+// works from the solid fractions at its start: every overfull cell keeps the
+// share `keep` of what each particle has in it and gives the rest to its
+// neighbours by the room they have. That map is the same for every particle,
+// so the cells' new solid volume follows from the cells alone, and only the
+// particles with weight in an overfull cell are touched (a jam against a
+// frozen body can need many passes over a few hundred of 20,000 particles).
 void ParticleCoupling::limit_solid_fraction(CouplingReport& report) {
   const std::size_t n = particles_.size();
   const auto& V = mesh_.V();
-  auto solid_of = [&](const std::vector<std::vector<CellWeight>>* rows) {
-    Foam::scalarField solid(mesh_.nCells(), 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double vp = volume_of(particles_.r[i]);
-      if (rows)
-        for (const auto& cw : (*rows)[i]) solid[cw.cell] += cw.weight * vp;
-      else
-        for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) solid[weights_[k].cell] += weights_[k].weight * vp;
-    }
-    return solid;
-  };
-  auto overfull = [&](const Foam::scalarField& solid, Foam::label c) {
-    return solid[c] > solid_fraction_max_ * V[c] * (1 + 1e-12);
-  };
-  Foam::scalarField solid = solid_of(nullptr);
+  const Foam::label cells = mesh_.nCells();
+  Foam::scalarField solid(cells, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double vp = volume_of(particles_.r[i]);
+    for (std::size_t k = offset_[i]; k < offset_[i + 1]; ++k) solid[weights_[k].cell] += weights_[k].weight * vp;
+  }
+  auto overfull = [&](Foam::label c) { return solid[c] > solid_fraction_max_ * V[c] * (1 + 1e-12); };
   bool any = false;
-  for (Foam::label c = 0; c < mesh_.nCells() && !any; ++c) any = overfull(solid, c);
+  for (Foam::label c = 0; c < cells && !any; ++c) any = overfull(c);
   if (!any) return;
 
   std::vector<std::vector<CellWeight>> rows(n);
   for (std::size_t i = 0; i < n; ++i) rows[i].assign(weights_.begin() + offset_[i], weights_.begin() + offset_[i + 1]);
+  std::vector<int> slot(static_cast<std::size_t>(cells), -1);  // index in `over` of an overfull cell
   for (int pass = 0; pass < 50; ++pass) {
-    bool moved = false;
+    struct Overfull {
+      Foam::label cell;
+      double keep;
+      std::vector<CellWeight> shares;  // neighbour, share of the excess
+    };
+    std::vector<Overfull> over;
+    for (Foam::label c = 0; c < cells; ++c) {
+      if (!overfull(c)) continue;
+      Overfull o{c, solid_fraction_max_ * V[c] / solid[c], {}};
+      // By the room each neighbour has left (evenly when none has room: the
+      // next pass moves it further).
+      const auto& nbs = mesh_.cellCells()[c];
+      double room = 0;
+      for (const Foam::label nb : nbs) room += std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0);
+      for (const Foam::label nb : nbs) {
+        const double share =
+            room > 0 ? std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0) / room : 1.0 / nbs.size();
+        if (share > 0) o.shares.push_back({nb, share});
+      }
+      slot[static_cast<std::size_t>(c)] = static_cast<int>(over.size());
+      over.push_back(std::move(o));
+    }
+    if (over.empty()) break;
+    Foam::scalarField next(solid);
+    for (const auto& o : over) {
+      const double excess = solid[o.cell] * (1 - o.keep);
+      next[o.cell] -= excess;
+      for (const auto& sh : o.shares) next[sh.cell] += excess * sh.weight;
+    }
     for (std::size_t i = 0; i < n; ++i) {
+      std::vector<CellWeight>& row = rows[i];
+      const bool touched = std::any_of(row.begin(), row.end(), [&](const CellWeight& cw) {
+        return slot[static_cast<std::size_t>(cw.cell)] >= 0;
+      });
+      if (!touched) continue;
       const double vp = volume_of(particles_.r[i]);
       std::vector<CellWeight> add;
-      for (auto& cw : rows[i]) {
-        const Foam::label c = cw.cell;
-        if (!overfull(solid, c)) continue;
-        const double keep = solid_fraction_max_ * V[c] / solid[c];
-        const double excess = cw.weight * (1 - keep);
+      for (auto& cw : row) {
+        const int o = slot[static_cast<std::size_t>(cw.cell)];
+        if (o < 0) continue;
+        const double excess = cw.weight * (1 - over[static_cast<std::size_t>(o)].keep);
         cw.weight -= excess;
         report.moved_volume += excess * vp;
-        moved = true;
-        // Share by the room each neighbour has left (evenly when none has room:
-        // the next pass moves it further).
-        const auto& nbs = mesh_.cellCells()[c];
-        double room = 0;
-        for (const Foam::label nb : nbs) room += std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0);
-        for (const Foam::label nb : nbs) {
-          const double share = room > 0 ? std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0) / room
-                                        : 1.0 / nbs.size();
-          if (share > 0) add.push_back({nb, excess * share});
+        for (const auto& sh : over[static_cast<std::size_t>(o)].shares) add.push_back({sh.cell, excess * sh.weight});
+      }
+      std::unordered_map<Foam::label, std::size_t> index;
+      index.reserve(row.size() + add.size());
+      for (std::size_t k = 0; k < row.size(); ++k) index.emplace(row[k].cell, k);
+      for (const auto& a : add) {
+        const auto it = index.find(a.cell);
+        if (it != index.end()) {
+          row[it->second].weight += a.weight;
+        } else {
+          index.emplace(a.cell, row.size());
+          row.push_back(a);
         }
       }
-      for (const auto& a : add) {
-        bool merged = false;
-        for (auto& cw : rows[i])
-          if (cw.cell == a.cell) {
-            cw.weight += a.weight;
-            merged = true;
-            break;
-          }
-        if (!merged) rows[i].push_back(a);
-      }
     }
-    solid = solid_of(&rows);
-    if (!moved) break;
+    for (const auto& o : over) slot[static_cast<std::size_t>(o.cell)] = -1;
+    solid.transfer(next);
   }
   weights_.clear();
   for (std::size_t i = 0; i < n; ++i) {
