@@ -16,8 +16,8 @@ CouplingMonitor::CouplingMonitor(const std::string& path) {
   file_ = std::fopen(path.c_str(), "w");
   if (!file_) throw UserError("cannot write the monitor file " + path);
   std::fprintf(file_,
-               "time,window,particles,outside,particle_volume,deposited_volume,moved_volume,max_solid_fraction,"
-               "pressure_drop,drag_x,drag_y,drag_z,fluid_source_x,fluid_source_y,fluid_source_z,"
+               "time,window,particles,outside,near_boundary,particle_volume,deposited_volume,moved_volume,"
+               "max_solid_fraction,pressure_drop,drag_x,drag_y,drag_z,fluid_source_x,fluid_source_y,fluid_source_z,"
                "newton_relative_error,p_initial_residual,seconds_fluid,seconds_locate,seconds_forces,"
                "seconds_openfoam,seconds_coupling_models,seconds_client_wait,seconds_client_send,clock_window_start,"
                "clock_window_end,continuity_error,max_non_orthogonality,max_skewness,min_cell_volume,seconds_body,"
@@ -32,11 +32,11 @@ void CouplingMonitor::write(double time, unsigned long window, const CouplingRep
                             double pressure_residual, double seconds_fluid, const WindowTimings& t,
                             double continuity_error, const MeshQualityReport& q, const BodyReport& b) {
   std::fprintf(file_,
-               "%.9g,%lu,%zu,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3e,%.3e,%.6g,%.6g,%.6g,"
+               "%.9g,%lu,%zu,%zu,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3e,%.3e,%.6g,%.6g,%.6g,"
                "%.6e,%.6e,%.6e,%.6e,%.9f,%.9f,%.3e,%.6g,%.6g,%.6g,%.6e,%.12g,%.12g,%.12g,%.9g,%d,%.9g,%.9g,%.9g,"
                "%.9g,%.9g,%.9g\n",
-               time, window, r.particles, r.outside, r.particle_volume, r.deposited_volume, r.moved_volume,
-               r.max_solid_fraction, pressure_drop, r.drag_sum.x(), r.drag_sum.y(), r.drag_sum.z(),
+               time, window, r.particles, r.outside, r.near_boundary, r.particle_volume, r.deposited_volume,
+               r.moved_volume, r.max_solid_fraction, pressure_drop, r.drag_sum.x(), r.drag_sum.y(), r.drag_sum.z(),
                r.fluid_source_sum.x(), r.fluid_source_sum.y(), r.fluid_source_sum.z(), r.newton_relative_error,
                pressure_residual, seconds_fluid, r.seconds_locate, r.seconds_forces, t.seconds_openfoam,
                t.seconds_coupling_models, t.seconds_client_wait, t.seconds_client_send, clock_seconds(t.started),

@@ -1,10 +1,11 @@
 #pragma once
 // Per-window monitors of the fluid adapter, as CSV for plots and checks:
-// postProcessing/pfc/monitors.csv (time, particles, outside, volumes, pressure
-// drop, drag sums, Newton's-third-law error, pressure residual, timings,
-// continuity error, mesh quality, the body's pose, gap and traction).
+// postProcessing/pfc/monitors.csv (time, particles, outside, near the boundary,
+// volumes, pressure drop, drag sums, Newton's-third-law error, pressure residual,
+// timings, continuity error, mesh quality, the body's pose, gap and traction).
 // The columns are read by name (tests, check scripts, benchmarks): new ones go at
-// the end.
+// the end, or next to the count they qualify. Some tests match the start of a
+// row: time, window, particles, outside stay the first four.
 #include <chrono>
 #include <cstdio>
 #include <string>

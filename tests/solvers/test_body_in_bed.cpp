@@ -282,6 +282,11 @@ TEST(BodyInBed, ParticlesAreLocatedOnTheMovedMeshAndCentresInTheBodyAreTreated) 
   EXPECT_NE(read_file(dir / "run/logs/fluid.log")
                 .find("1 of 5 particles have their centre in no cell but within their radius of the mesh boundary"),
             std::string::npos);
+  // The same particle in the monitors: tag 2, given to the cell next to the face.
+  const auto near = m.column("near_boundary");
+  ASSERT_EQ(near.size(), outside.size());
+  for (std::size_t i = 0; i < near.size(); ++i)
+    EXPECT_EQ(near[i], 1.0) << "window " << i << ": tag 2, 0.2 mm inside the cube within its radius of the x face";
 }
 
 // Item 3: LIGGGHTS packs 2400 spheres (d 1.5 mm) around the cube; the gaussian
