@@ -1,6 +1,6 @@
 // Pressure, model A: continuity d(eps)/dt + div(q - eps_f meshPhi) = 0 for the
-// superficial face flux q = K_f (drive_f . S_f - snGrad(p) |S_f|), K = eps^2 rAU,
-// drive = H/eps + g (q is the absolute flux; on a moving mesh the continuity
+// superficial face flux q = q*_f - K_f snGrad(p) |S_f|, K = eps^2 rAU, q* the
+// flux without the pressure (q is the absolute flux; on a moving mesh the continuity
 // holds for its part relative to the faces' motion, meshPhi = swept volume/dt),
 // with face values that are those of two half cells in series where the drag
 // carries the resistance (seriesFaceInterpolation.H), so that the pressure drop
@@ -22,31 +22,21 @@ const surfaceScalarField Kf
     faceConductance(K, Ksl*rAU, fvm::ddt(voidfraction, U)().A()*rAU, dragShare)
 );
 
-// The flux without the pressure, plus the transient Rhie-Chow term (ddtCorr),
+// The transient Rhie-Chow term (ddtCorr) of the flux without the pressure,
 // without which the velocity oscillates cell to cell when the inflow changes.
 // On a moving mesh it compares face velocities (Uf), since last step's fluxes
 // crossed faces of another size.
 const surfaceScalarField ddtCorrFlux(Kf*(Uf.valid() ? fvc::ddtCorr(U, Uf()) : fvc::ddtCorr(U, phiI)));
 
-// With particles: K_f (drive_f . S_f), drive = H/eps + g, with the blended drive.
-// Without particles (one phase, no resistance jumps) the flux without the
-// pressure is pimpleFoam's: the face value of a = eps HbyA + K g (the cell's
-// superficial velocity without its pressure gradient), interpolated as one
-// field, with the boundary values of U's conditions (HbyA is the wall's
-// velocity on a fixed-value patch and has no normal part on a symmetry plane).
-// Why not K_f (drive_f . S_f): a product of two separately interpolated
-// factors changes when the whole flow is seen from a moving frame wherever K
-// varies between cells (a graded mesh), and the boundary cell's own drive on
-// a symmetry plane let fluid through it; the body's drag came out 1.2% higher
-// on the moving mesh than in the body's frame, and 5% above pimpleFoam's
-// (docs/moving-body-mesh.md, "Fluxes"). With particles the blend's linear end
-// is still K_f (drive_f . S_f), which gives a body 6.5% more drag when
-// particles are coupled far from it (tests/solvers/test_body_in_bed.cpp).
+// The flux without the pressure: pimpleFoam's, the face value of a = eps HbyA
+// + K g (the cell's superficial velocity without its pressure gradient), where
+// the drag carries no share of the resistance (no particles, free gas, a
+// resolved wall), the series K_f (drive_f . S_f) where it carries all of it,
+// and U's boundary values on the boundary (seriesFaceInterpolation.H).
 surfaceScalarField qHbyA
 (
     "qHbyA",
-    (withParticles ? Kf*faceDriveFlux(H/voidfraction + g, dragShare) : fvc::flux(voidfraction*HbyA + K*g))
-  + ddtCorrFlux
+    faceFluxWithoutPressure(voidfraction*HbyA + K*g, H/voidfraction + g, Kf, dragShare) + ddtCorrFlux
 );
 
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity

@@ -46,10 +46,13 @@
 // face's drag share
 //     beta = R_p,f / (R_p,f + R_s,f)     in [0, 1],
 // R_s the steady part of the fluid's own resistance (viscous and convective
-// diagonal, (A - A_ddt - Ksl)/eps^2, linearly interpolated), the driving flux
-// and the face pressure are the blends
-//     drive_f = (1 - beta) linear(drive) + beta reverseLinear(drive)
-//     p_f     = (1 - beta) linear(p)     + beta (series face pressure above).
+// diagonal, (A - A_ddt - Ksl)/eps^2, linearly interpolated), the flux without
+// the pressure and the face pressure are the blends
+//     q_f = (1 - beta) linear(a) . S_f + beta K_f reverseLinear(drive) . S_f
+//     p_f = (1 - beta) linear(p)       + beta (series face pressure above).
+// The linear end is the face value of the one field a, pimpleFoam's, not
+// linear(K) linear(drive): a product of two interpolated factors changes when
+// the whole flow is seen from a moving frame wherever K varies between cells.
 // The time derivative's diagonal A_ddt = eps/dt is left out of the share: it is
 // balanced by its own old-time part in H, so it tells neither a resolved flow
 // nor a porous one, and a share that counted it would make a steady bed's
@@ -123,31 +126,38 @@ inline tmp<surfaceScalarField> faceConductance
     return tKf;
 }
 
-// The driving term a/K of each cell interpolated to the faces, as a flux
-// drive_f . S_f [m4/s2]: linear weights blended with the series (reverse-linear)
-// ones by the face's drag share. Non-coupled boundary faces: the boundary cell's.
-inline tmp<surfaceScalarField> faceDriveFlux
+// The flux without the pressure [m3/s]: the linear face value of a = eps HbyA
+// + K g (pimpleFoam's fvc::flux, one field interpolated) blended with the
+// series flux K_f (drive_f . S_f), drive = a/K = H/eps + g with reverse-linear
+// weights, by the face's drag share. On non-coupled boundary faces it is a's
+// boundary value whatever the share (U's conditions: the wall's velocity on a
+// fixed-value patch, no normal part on a symmetry plane): a boundary face has
+// no second half cell to be in series with, and the boundary cell's own drive
+// would let fluid through a symmetry plane.
+inline tmp<surfaceScalarField> faceFluxWithoutPressure
 (
+    const volVectorField& a,
     const volVectorField& drive,
+    const surfaceScalarField& Kf,
     const surfaceScalarField& dragShare
 )
 {
-    const fvMesh& mesh = drive.mesh();
+    const fvMesh& mesh = a.mesh();
+    const surfaceScalarField linearFlux(fvc::flux(a));
     tmp<surfaceScalarField> tflux
     (
-        (
-            (1.0 - dragShare)*linear<vector>(mesh).interpolate(drive)
-          + dragShare*reverseLinear<vector>(mesh).interpolate(drive)
-        ) & mesh.Sf()
+        (1.0 - dragShare)*linearFlux
+      + dragShare*Kf*(reverseLinear<vector>(mesh).interpolate(drive) & mesh.Sf())
     );
     surfaceScalarField::Boundary& fb = tflux.ref().boundaryFieldRef();
     forAll(fb, patchi)
     {
-        if (!drive.boundaryField()[patchi].coupled())
+        if (!a.boundaryField()[patchi].coupled())
         {
-            fb[patchi] = drive.boundaryField()[patchi].patchInternalField() & mesh.Sf().boundaryField()[patchi];
+            fb[patchi] = linearFlux.boundaryField()[patchi];
         }
     }
+    tflux.ref().rename("qWithoutPressure");
     return tflux;
 }
 

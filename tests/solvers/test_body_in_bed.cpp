@@ -206,17 +206,12 @@ TEST(BodyInBedParticles, DISABLED_SendsProbeParticles) {
   }
 }
 
-// Item 1: particles coupled, none near the body: the face weights are the linear
-// ones wherever the drag carries no share of the resistance, so the cube's drag
-// is that of the run without particles (which is pimpleFoam's scheme); the
-// series face pressure everywhere nearly doubled it
-// (cases/body_prescribed_motion/README.md).
-// Disabled: it fails today (6.5% more drag with particles coupled far away),
-// since the no-particle path now takes pimpleFoam's flux and the blend's linear
-// end does not yet (fluid_adapter/pEqn.H); making the blend end at pimpleFoam's
-// flux stopped the moving cube with particles at window 0 (continuity not
-// balanced). Open in issue 11.
-TEST(BodyInBed, DISABLED_ParticlesAwayFromTheBodyLeaveItsDragToTheLinearScheme) {
+// Item 1: particles coupled, none near the body: the face values and the flux
+// without the pressure are pimpleFoam's wherever the drag carries no share of
+// the resistance, so the cube's drag is that of the run without particles
+// (which is pimpleFoam's scheme) to 0.1%; the series face pressure everywhere
+// nearly doubled it (cases/body_prescribed_motion/README.md).
+TEST(BodyInBed, ParticlesAwayFromTheBodyLeaveItsDragToTheLinearScheme) {
   const fs::path alone = pfc::test::copy_case("body_prescribed_motion", "linear-alone");
   edit(alone / "case.yaml", R"(end: 0.3)", "end: 0.1");
   const fs::path coupled = body_case_with_particles("linear-coupled", "far", "0.1");
@@ -231,7 +226,7 @@ TEST(BodyInBed, DISABLED_ParticlesAwayFromTheBodyLeaveItsDragToTheLinearScheme) 
   const auto m = read_csv(coupled / "fluid/postProcessing/pfc/monitors.csv");
   EXPECT_EQ(m.column("particles").back(), 3.0);
   EXPECT_LT(m.column("max_solid_fraction").back(), 0.1) << "the particles were coupled";
-  EXPECT_NEAR(drag_coupled, drag_alone, 5e-3 * drag_alone);
+  EXPECT_NEAR(drag_coupled, drag_alone, 1e-3 * drag_alone);
   EXPECT_NEAR(drag_coupled, stokes, 0.1 * stokes);
 }
 
