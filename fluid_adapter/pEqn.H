@@ -31,12 +31,12 @@ const surfaceScalarField ddtCorrFlux(Kf*(Uf.valid() ? fvc::ddtCorr(U, Uf()) : fv
 // The flux without the pressure: pimpleFoam's, the face value of a = eps HbyA
 // + K g (the cell's superficial velocity without its pressure gradient), where
 // the drag carries no share of the resistance (no particles, free gas, a
-// resolved wall), the series K_f (drive_f . S_f) where it carries all of it,
-// and U's boundary values on the boundary (seriesFaceInterpolation.H).
+// resolved wall), the series K_f (drive_f . S_f) where it carries all of it
+// (seriesFaceInterpolation.H).
 surfaceScalarField qHbyA
 (
     "qHbyA",
-    faceFluxWithoutPressure(voidfraction*HbyA + K*g, H/voidfraction + g, Kf, dragShare) + ddtCorrFlux
+    faceFluxWithoutPressure(voidfraction*HbyA + K*g, K, H/voidfraction + g, Kf, dragShare) + ddtCorrFlux
 );
 
 // Patches with a given velocity (inlets, no-slip walls) or a given normal velocity

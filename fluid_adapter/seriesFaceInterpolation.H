@@ -48,11 +48,14 @@
 // R_s the steady part of the fluid's own resistance (viscous and convective
 // diagonal, (A - A_ddt - Ksl)/eps^2, linearly interpolated), the flux without
 // the pressure and the face pressure are the blends
-//     q_f = (1 - beta) linear(a) . S_f + beta K_f reverseLinear(drive) . S_f
-//     p_f = (1 - beta) linear(p)       + beta (series face pressure above).
-// The linear end is the face value of the one field a, pimpleFoam's, not
-// linear(K) linear(drive): a product of two interpolated factors changes when
-// the whole flow is seen from a moving frame wherever K varies between cells.
+//     q_f = K_f ((1 - beta) linear(a)/linear(K) + beta reverseLinear(drive)) . S_f
+//     p_f = (1 - beta) linear(p) + beta (series face pressure above),
+// q_f the flux without the pressure. Where beta = 0, K_f = linear(K) and q_f is
+// the face value of the one field a, pimpleFoam's, not linear(K) linear(drive):
+// a product of two interpolated factors changes when the whole flow is seen
+// from a moving frame wherever K varies between cells. The factor K_f keeps the
+// blend's linear part in scale where K jumps (at a bed's edge K_f is about
+// twice the bed cell's K, linear(K) half the free cell's).
 // The time derivative's diagonal A_ddt = eps/dt is left out of the share: it is
 // balanced by its own old-time part in H, so it tells neither a resolved flow
 // nor a porous one, and a share that counted it would make a steady bed's
@@ -126,17 +129,21 @@ inline tmp<surfaceScalarField> faceConductance
     return tKf;
 }
 
-// The flux without the pressure [m3/s]: the linear face value of a = eps HbyA
-// + K g (pimpleFoam's fvc::flux, one field interpolated) blended with the
-// series flux K_f (drive_f . S_f), drive = a/K = H/eps + g with reverse-linear
-// weights, by the face's drag share. On non-coupled boundary faces it is a's
-// boundary value whatever the share (U's conditions: the wall's velocity on a
-// fixed-value patch, no normal part on a symmetry plane): a boundary face has
-// no second half cell to be in series with, and the boundary cell's own drive
-// would let fluid through a symmetry plane.
+// The flux without the pressure [m3/s], K_f times the blend of the face's two
+// driving terms: the linear one, linear(a) / linear(K) (a K-weighted mean of
+// the cells' drive, so that where beta = 0, and K_f = linear(K), the flux is
+// pimpleFoam's fvc::flux(a), a = eps HbyA + K g interpolated as one field), and
+// the series one, reverseLinear(drive), drive = a/K = H/eps + g. Non-coupled
+// boundary faces: the linear end is a's boundary value (U's conditions: the
+// wall's velocity on a fixed-value patch), the series end the boundary cell's
+// own drive (its half cell's Darcy law, which puts a bed's last half cell's
+// pressure drop on an inlet's face pressure), except on symmetry and wedge
+// planes, whose second half cell is the cell's mirror image: there both ends
+// are a's boundary value, which has no normal part.
 inline tmp<surfaceScalarField> faceFluxWithoutPressure
 (
     const volVectorField& a,
+    const volScalarField& K,
     const volVectorField& drive,
     const surfaceScalarField& Kf,
     const surfaceScalarField& dragShare
@@ -146,15 +153,31 @@ inline tmp<surfaceScalarField> faceFluxWithoutPressure
     const surfaceScalarField linearFlux(fvc::flux(a));
     tmp<surfaceScalarField> tflux
     (
-        (1.0 - dragShare)*linearFlux
-      + dragShare*Kf*(reverseLinear<vector>(mesh).interpolate(drive) & mesh.Sf())
+        Kf
+       *(
+            (1.0 - dragShare)*linearFlux/linearInterpolate(K)
+          + dragShare*(reverseLinear<vector>(mesh).interpolate(drive) & mesh.Sf())
+        )
     );
     surfaceScalarField::Boundary& fb = tflux.ref().boundaryFieldRef();
     forAll(fb, patchi)
     {
-        if (!a.boundaryField()[patchi].coupled())
+        if (a.boundaryField()[patchi].coupled())
         {
-            fb[patchi] = linearFlux.boundaryField()[patchi];
+            continue;
+        }
+        const scalarField& linearEnd = linearFlux.boundaryField()[patchi];
+        if (polyPatch::constraintType(mesh.boundary()[patchi].type()))
+        {
+            fb[patchi] = linearEnd;
+        }
+        else
+        {
+            const scalarField& beta = dragShare.boundaryField()[patchi];
+            fb[patchi] =
+                (1.0 - beta)*linearEnd
+              + beta*Kf.boundaryField()[patchi]
+               *(drive.boundaryField()[patchi].patchInternalField() & mesh.Sf().boundaryField()[patchi]);
         }
     }
     tflux.ref().rename("qWithoutPressure");
