@@ -46,10 +46,16 @@
 // face's drag share
 //     beta = R_p,f / (R_p,f + R_s,f)     in [0, 1],
 // R_s the steady part of the fluid's own resistance (viscous and convective
-// diagonal, (A - A_ddt - Ksl)/eps^2, linearly interpolated), the driving flux
-// and the face pressure are the blends
-//     drive_f = (1 - beta) linear(drive) + beta reverseLinear(drive)
-//     p_f     = (1 - beta) linear(p)     + beta (series face pressure above).
+// diagonal, (A - A_ddt - Ksl)/eps^2, linearly interpolated), the flux without
+// the pressure and the face pressure are the blends
+//     q_f = K_f ((1 - beta) linear(a)/linear(K) + beta reverseLinear(drive)) . S_f
+//     p_f = (1 - beta) linear(p) + beta (series face pressure above),
+// q_f the flux without the pressure. Where beta = 0, K_f = linear(K) and q_f is
+// the face value of the one field a, pimpleFoam's, not linear(K) linear(drive):
+// a product of two interpolated factors changes when the whole flow is seen
+// from a moving frame wherever K varies between cells. The factor K_f keeps the
+// blend's linear part in scale where K jumps (at a bed's edge K_f is about
+// twice the bed cell's K, linear(K) half the free cell's).
 // The time derivative's diagonal A_ddt = eps/dt is left out of the share: it is
 // balanced by its own old-time part in H, so it tells neither a resolved flow
 // nor a porous one, and a share that counted it would make a steady bed's
@@ -123,31 +129,58 @@ inline tmp<surfaceScalarField> faceConductance
     return tKf;
 }
 
-// The driving term a/K of each cell interpolated to the faces, as a flux
-// drive_f . S_f [m4/s2]: linear weights blended with the series (reverse-linear)
-// ones by the face's drag share. Non-coupled boundary faces: the boundary cell's.
-inline tmp<surfaceScalarField> faceDriveFlux
+// The flux without the pressure [m3/s], K_f times the blend of the face's two
+// driving terms: the linear one, linear(a) / linear(K) (a K-weighted mean of
+// the cells' drive, so that where beta = 0, and K_f = linear(K), the flux is
+// pimpleFoam's fvc::flux(a), a = eps HbyA + K g interpolated as one field), and
+// the series one, reverseLinear(drive), drive = a/K = H/eps + g. Non-coupled
+// boundary faces: the linear end is a's boundary value (U's conditions: the
+// wall's velocity on a fixed-value patch), the series end the boundary cell's
+// own drive (its half cell's Darcy law, which puts a bed's last half cell's
+// pressure drop on an inlet's face pressure), except on symmetry and wedge
+// planes, whose second half cell is the cell's mirror image: there both ends
+// are a's boundary value, which has no normal part.
+inline tmp<surfaceScalarField> faceFluxWithoutPressure
 (
+    const volVectorField& a,
+    const volScalarField& K,
     const volVectorField& drive,
+    const surfaceScalarField& Kf,
     const surfaceScalarField& dragShare
 )
 {
-    const fvMesh& mesh = drive.mesh();
+    const fvMesh& mesh = a.mesh();
+    const surfaceScalarField linearFlux(fvc::flux(a));
     tmp<surfaceScalarField> tflux
     (
-        (
-            (1.0 - dragShare)*linear<vector>(mesh).interpolate(drive)
-          + dragShare*reverseLinear<vector>(mesh).interpolate(drive)
-        ) & mesh.Sf()
+        Kf
+       *(
+            (1.0 - dragShare)*linearFlux/linearInterpolate(K)
+          + dragShare*(reverseLinear<vector>(mesh).interpolate(drive) & mesh.Sf())
+        )
     );
     surfaceScalarField::Boundary& fb = tflux.ref().boundaryFieldRef();
     forAll(fb, patchi)
     {
-        if (!drive.boundaryField()[patchi].coupled())
+        if (a.boundaryField()[patchi].coupled())
         {
-            fb[patchi] = drive.boundaryField()[patchi].patchInternalField() & mesh.Sf().boundaryField()[patchi];
+            continue;
+        }
+        const scalarField& linearEnd = linearFlux.boundaryField()[patchi];
+        if (polyPatch::constraintType(mesh.boundary()[patchi].type()))
+        {
+            fb[patchi] = linearEnd;
+        }
+        else
+        {
+            const scalarField& beta = dragShare.boundaryField()[patchi];
+            fb[patchi] =
+                (1.0 - beta)*linearEnd
+              + beta*Kf.boundaryField()[patchi]
+               *(drive.boundaryField()[patchi].patchInternalField() & mesh.Sf().boundaryField()[patchi]);
         }
     }
+    tflux.ref().rename("qWithoutPressure");
     return tflux;
 }
 
