@@ -608,6 +608,23 @@ TEST_F(DemBodyMesh, OfferingBodyKinematicsWithoutBodyDynamicsIsRefused) {
             "body: add `--body-dynamics BODY.yaml`");
 }
 
+TEST_F(DemBodyMesh, BodyDynamicsWithoutOfferingBodyKinematicsIsRefused) {
+  auto c = bad_case("dynamics-not-offered");  // pfc-rigidbody is the body's participant
+  c.dem_args = "--body-mesh, body, --body-dynamics, body.yaml";
+  const auto r = run_bad(c);
+  expect_in(r.output,
+            "participant 'dem' has --body-dynamics body.yaml (pfc-liggghts integrates the body) but does "
+            "not offer body_kinematics");
+}
+
+TEST_F(DemBodyMesh, BodyDynamicsWithoutABodyMeshIsRefused) {
+  auto c = bad_case("dynamics-no-mesh");
+  c.hosted = true;
+  c.dem_args = "--body-dynamics, body.yaml";
+  const auto r = run_bad(c);
+  expect_in(r.output, "participant 'dem' has --body-dynamics body.yaml but no --body-mesh NAME");
+}
+
 TEST_F(DemBodyMesh, BodyKinematicsWithoutABodyMeshIsRefused) {
   auto c = bad_case("no-option");
   c.dem_args = "--lost-particles, stop";
