@@ -101,7 +101,6 @@ void BodyCoupling::start_window(const pfc::client::Participant& p, const pfc::cl
 void BodyCoupling::start(const pfc::client::Participant& p, const pfc::client::Window& w, const double* k) {
   started_ = true;
   if (options_.move) {
-    const auto& ctx = mesh_.context();
     const Vector3d x(k[BodyKinematics::x], k[BodyKinematics::y], k[BodyKinematics::z]);
     const Vector3d v(k[BodyKinematics::vx], k[BodyKinematics::vy], k[BodyKinematics::vz]);
     const Vector3d omega(k[BodyKinematics::wx], k[BodyKinematics::wy], k[BodyKinematics::wz]);
@@ -111,16 +110,10 @@ void BodyCoupling::start(const pfc::client::Participant& p, const pfc::client::W
             .toRotationMatrix();
     body_start_ = rotation_about(-omega * w.length) * R;
     const Vector3d x0 = x - v * w.length;
-    const double tolerance = kReferencePointTolerance * mesh_.size();
-    if ((c0_ - x0).norm() > tolerance)
-      throw UserError(fmt::format(
-          "participant '{}': the body mesh `{}` ({} in {}) has its reference point at {:.9g} {:.9g} {:.9g} m, but "
-          "the body's centre of mass at the start is {:.9g} {:.9g} {:.9g} m (its position at the end of window 0 "
-          "less velocity x window, as received in {} from participant of the body), {:.3g} m away (tolerance {:.3g} "
-          "m, 1e-3 of the mesh's size): set `reference_point {:.9g} {:.9g} {:.9g}` in that line, and place the STL "
-          "{} so that the body's centre of mass is there; or correct the body's position in its input",
-          ctx.participant, ctx.fix, ctx.where, ctx.script, c0_.x(), c0_.y(), c0_.z(), x0.x(), x0.y(), x0.z(),
-          BodyKinematics::name, (c0_ - x0).norm(), tolerance, x0.x(), x0.y(), x0.z(), ctx.stl));
+    check_reference_point(x0, "",
+                          fmt::format(" (its position at the end of window 0 less velocity x window, as received in "
+                                      "{} from participant of the body)",
+                                      BodyKinematics::name));
   }
   (void)p;
   RigidPose start;
@@ -130,18 +123,23 @@ void BodyCoupling::start(const pfc::client::Participant& p, const pfc::client::W
 
 void BodyCoupling::start_hosted(const Vector3d& x, const Quaterniond& q) {
   PFC_ASSERT(options_.hosted && !started_, "start_hosted on mesh {}", mesh_.context().fix);
-  const auto& ctx = mesh_.context();
   body_start_ = q.normalized().toRotationMatrix();
+  check_reference_point(x, " (its input file, --body-dynamics)", "");
+}
+
+// `before` and `after` say, around the position, where the centre of mass came from.
+void BodyCoupling::check_reference_point(const Vector3d& x0, const std::string& before,
+                                         const std::string& after) const {
+  const auto& ctx = mesh_.context();
   const double tolerance = kReferencePointTolerance * mesh_.size();
-  if ((c0_ - x).norm() > tolerance)
-    throw UserError(fmt::format(
-        "participant '{}': the body mesh `{}` ({} in {}) has its reference point at {:.9g} {:.9g} {:.9g} m, but "
-        "the body's centre of mass at the start (its input file, --body-dynamics) is {:.9g} {:.9g} {:.9g} m, "
-        "{:.3g} m away (tolerance {:.3g} m, 1e-3 of the mesh's size): set `reference_point {:.9g} {:.9g} {:.9g}` "
-        "in that line, and place the STL {} so that the body's centre of mass is there; or correct the body's "
-        "position in its input",
-        ctx.participant, ctx.fix, ctx.where, ctx.script, c0_.x(), c0_.y(), c0_.z(), x.x(), x.y(), x.z(),
-        (c0_ - x).norm(), tolerance, x.x(), x.y(), x.z(), ctx.stl));
+  if ((c0_ - x0).norm() <= tolerance) return;
+  throw UserError(fmt::format(
+      "participant '{}': the body mesh `{}` ({} in {}) has its reference point at {:.9g} {:.9g} {:.9g} m, but "
+      "the body's centre of mass at the start{} is {:.9g} {:.9g} {:.9g} m{}, {:.3g} m away (tolerance {:.3g} m, "
+      "1e-3 of the mesh's size): set `reference_point {:.9g} {:.9g} {:.9g}` in that line, and place the STL {} so "
+      "that the body's centre of mass is there; or correct the body's position in its input",
+      ctx.participant, ctx.fix, ctx.where, ctx.script, c0_.x(), c0_.y(), c0_.z(), before, x0.x(), x0.y(), x0.z(), after,
+      (c0_ - x0).norm(), tolerance, x0.x(), x0.y(), x0.z(), ctx.stl));
 }
 
 void BodyCoupling::move_to(const Vector3d& x, const Quaterniond& q, int steps) {

@@ -70,6 +70,9 @@ class BodyCoupling {
 
  private:
   RigidPose measured(double& residual) const;  // the mesh's pose from its nodes
+  // A UserError when the reference point is away from the body's centre of
+  // mass at the start, x0.
+  void check_reference_point(const Vector3d& x0, const std::string& before, const std::string& after) const;
   void start(const pfc::client::Participant& p, const pfc::client::Window& w, const double* k);
   void write_row(long long window, double time, const RigidPose& pose, double residual,
                  const std::array<double, 6>& sent);
