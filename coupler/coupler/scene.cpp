@@ -39,9 +39,7 @@ SceneDescription describe_scene(const CaseConfig& config) {
 
   const bool body_forces_offered =
       offered(config, fields::BodyTraction::name) || offered(config, fields::ContactForces::name);
-  const FieldConfig* kinematics = nullptr;
-  for (const auto& f : config.fields)
-    if (f.name == fields::BodyKinematics::name) kinematics = &f;
+  const FieldConfig* kinematics = config.find_field(fields::BodyKinematics::name);
   if (!body && kinematics) {
     // Another participant integrates the body (pfc-liggghts --body-dynamics,
     // sub-cycled with its DEM steps).
