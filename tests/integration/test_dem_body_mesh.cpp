@@ -132,29 +132,22 @@ fs::path write_case(const CaseSpec& c) {
   std::ofstream(dir / "body.yaml") << c.body;
   char numbers[256];
   std::snprintf(numbers, sizeof numbers, "time: {window: %.17g, end: %.17g}\n", c.window, c.end);
-  if (c.hosted) {
-    std::ofstream(dir / "case.yaml") << "pfc_case: 1\nname: dem-body-" << c.name << "\n"
-                                     << numbers << "transport: {type: zmq, timeout: 30, connect_timeout: 60}\n"
-                                     << "scheme: {type: serial_staggered, order: [dem]}\n"
-                                     << "participants:\n"
-                                     << "  - {name: dem, role: dem, executable: " << kBin
-                                     << "/pfc-liggghts, args: [--script, in.liggghts, " << c.dem_args
-                                     << "], dt: " << c.dem_dt
-                                     << ", offers: [particle_state, body_kinematics], needs: []}\n";
-    return dir;
-  }
-  std::ofstream(dir / "case.yaml") << "pfc_case: 1\nname: dem-body-" << c.name << "\n"
-                                   << numbers << "transport: {type: zmq, timeout: 30, connect_timeout: 60}\n"
-                                   << "scheme: {type: serial_staggered, order: [body, dem]}\n"
-                                   << "participants:\n"
-                                   << "  - {name: body, role: body, executable: " << kBin
-                                   << "/pfc-rigidbody, args: [--input, body.yaml], dt: " << c.window
-                                   << ", offers: [body_kinematics], needs: ["
-                                   << (c.contact_forces ? "contact_forces" : "") << "]}\n"
-                                   << "  - {name: dem, role: dem, executable: " << kBin
-                                   << "/pfc-liggghts, args: [--script, in.liggghts, " << c.dem_args
-                                   << "], dt: " << c.dem_dt << ", offers: [particle_state"
-                                   << (c.contact_forces ? ", contact_forces" : "") << "], needs: [body_kinematics]}\n";
+  // Hosted: pfc-liggghts integrates the body and is the only participant.
+  std::ofstream out(dir / "case.yaml");
+  out << "pfc_case: 1\nname: dem-body-" << c.name << "\n"
+      << numbers << "transport: {type: zmq, timeout: 30, connect_timeout: 60}\n"
+      << "scheme: {type: serial_staggered, order: [" << (c.hosted ? "" : "body, ") << "dem]}\n"
+      << "participants:\n";
+  if (!c.hosted)
+    out << "  - {name: body, role: body, executable: " << kBin
+        << "/pfc-rigidbody, args: [--input, body.yaml], dt: " << c.window << ", offers: [body_kinematics], needs: ["
+        << (c.contact_forces ? "contact_forces" : "") << "]}\n";
+  out << "  - {name: dem, role: dem, executable: " << kBin << "/pfc-liggghts, args: [--script, in.liggghts, "
+      << c.dem_args << "], dt: " << c.dem_dt << ", offers: [particle_state"
+      << (c.hosted           ? ", body_kinematics"
+          : c.contact_forces ? ", contact_forces"
+                             : "")
+      << "], needs: [" << (c.hosted ? "" : "body_kinematics") << "]}\n";
   return dir;
 }
 
