@@ -18,31 +18,28 @@ namespace
 
 const char* const axisName[3] = {"x", "y", "z"};
 
-// One coordinate of the map: X moves by d inside [a, b] and by a share of d
-// falling linearly to 0 at lo and at hi outside it.
-inline Foam::scalar stretch
+// One side of one coordinate of the map: a point at reference distance
+// `s` >= 0 from the wall (the wall at 0) moves to distance s' such that the
+// reference rigid-box edge at distance `edge` (= body edge - margin) goes to
+// `edge1` and the body's edge at `body` goes to `body1`, linearly between.
+inline Foam::scalar squeezeSide
 (
-    const Foam::scalar X,
-    const Foam::scalar lo,
-    const Foam::scalar a,
-    const Foam::scalar b,
-    const Foam::scalar hi,
-    const Foam::scalar d
+    const Foam::scalar s,
+    const Foam::scalar edge,
+    const Foam::scalar body,
+    const Foam::scalar edge1,
+    const Foam::scalar body1
 )
 {
-    if (d == 0)
+    if (s <= edge)
     {
-        return X;
+        return s*edge1/edge;
     }
-    if (X < a)
+    if (s < body)
     {
-        return X + d*(X - lo)/(a - lo);
+        return edge1 + (s - edge)*(body1 - edge1)/(body - edge);
     }
-    if (X > b)
-    {
-        return X + d*(hi - X)/(hi - b);
-    }
-    return X + d;
+    return s + (body1 - body);
 }
 
 } // namespace
@@ -60,6 +57,10 @@ Foam::pfcBodyStretch::pfcBodyStretch
     body_(),
     rigidMargin_(coeffDict().getOrDefault<scalar>("rigidMargin", 0)),
     rigid_(),
+    marginSqueezeGap_
+    (
+        coeffDict().getOrDefault<scalar>("marginSqueezeGap", 0)
+    ),
     touchesLow_(false),
     touchesHigh_(false),
     displacement_(Zero)
@@ -70,6 +71,14 @@ Foam::pfcBodyStretch::pfcBodyStretch
             << "pfcBodyStretchCoeffs: rigidMargin " << rigidMargin_
             << " is negative; give the distance [m] around the body's box "
             << "that moves rigidly with it (0: the body's box only)"
+            << exit(FatalIOError);
+    }
+    if (marginSqueezeGap_ < 0)
+    {
+        FatalIOErrorInFunction(coeffDict())
+            << "pfcBodyStretchCoeffs: marginSqueezeGap " << marginSqueezeGap_
+            << " is negative; give the distance [m] of the rigid box to a "
+            << "wall below which its margin squeezes (0: it never does)"
             << exit(FatalIOError);
     }
 }
@@ -122,6 +131,15 @@ void Foam::pfcBodyStretch::attach(const label patchID)
             << where << " face at start; give a margin smaller than the "
             << "body's distance to the walls" << exit(FatalIOError);
     }
+    if (marginSqueezeGap_ > 0 && g < marginSqueezeGap_)
+    {
+        FatalIOErrorInFunction(coeffDict())
+            << "pfcBodyStretchCoeffs: marginSqueezeGap " << marginSqueezeGap_
+            << " m is more than the rigid box's distance " << g
+            << " m to the domain's " << where << " face at start (the mesh "
+            << "would not be its reference at t = 0); give a smaller "
+            << "marginSqueezeGap" << exit(FatalIOError);
+    }
     displacement_ = Zero;
 }
 
@@ -132,9 +150,45 @@ Foam::scalar Foam::pfcBodyStretch::gap(const vector& d, word& where) const
 }
 
 
+Foam::scalar Foam::pfcBodyStretch::sideMargin(const scalar bodyGap) const
+{
+    if (marginSqueezeGap_ <= 0 || bodyGap >= rigidMargin_ + marginSqueezeGap_)
+    {
+        return rigidMargin_;
+    }
+    return rigidMargin_*max(bodyGap, scalar(0))/(rigidMargin_ + marginSqueezeGap_);
+}
+
+
 Foam::scalar Foam::pfcBodyStretch::rigidGap(const vector& d, word& where) const
 {
-    return boxGap(rigid_, d, where);
+    if (marginSqueezeGap_ <= 0)
+    {
+        return boxGap(rigid_, d, where);
+    }
+    // Each side's rigid box edge is the body's edge less that side's margin.
+    scalar smallest = GREAT;
+    where = "none";
+    for (direction i = 0; i < 3; ++i)
+    {
+        if (!movable(i))
+        {
+            continue;
+        }
+        const scalar low = body_.min()[i] + d[i] - domain_.min()[i];
+        const scalar high = domain_.max()[i] - body_.max()[i] - d[i];
+        if (low - sideMargin(low) < smallest)
+        {
+            smallest = low - sideMargin(low);
+            where = word(axisName[i]) + " min";
+        }
+        if (high - sideMargin(high) < smallest)
+        {
+            smallest = high - sideMargin(high);
+            where = word(axisName[i]) + " max";
+        }
+    }
+    return smallest;
 }
 
 
@@ -224,13 +278,26 @@ Foam::tmp<Foam::pointField> Foam::pfcBodyStretch::curPoints() const
         {
             continue;
         }
+        // Distances from the low wall (and, mirrored, from the high wall) of
+        // the reference rigid-box edge and body edge, and where they go.
         const scalar lo = domain_.min()[i];
-        const scalar a = rigid_.min()[i];
-        const scalar b = rigid_.max()[i];
         const scalar hi = domain_.max()[i];
+        const scalar bodyLow = body_.min()[i] - lo;
+        const scalar bodyHigh = hi - body_.max()[i];
+        const scalar edgeLow = rigid_.min()[i] - lo;
+        const scalar edgeHigh = hi - rigid_.max()[i];
+        const scalar bodyLow1 = bodyLow + d;
+        const scalar bodyHigh1 = bodyHigh - d;
+        const scalar edgeLow1 = bodyLow1 - sideMargin(bodyLow1);
+        const scalar edgeHigh1 = bodyHigh1 - sideMargin(bodyHigh1);
+        const scalar middle = 0.5*(body_.min()[i] + body_.max()[i]);
         forAll(points, pointi)
         {
-            points[pointi][i] = stretch(points0_[pointi][i], lo, a, b, hi, d);
+            const scalar X = points0_[pointi][i];
+            points[pointi][i] =
+                X <= middle
+              ? lo + squeezeSide(X - lo, edgeLow, bodyLow, edgeLow1, bodyLow1)
+              : hi - squeezeSide(hi - X, edgeHigh, bodyHigh, edgeHigh1, bodyHigh1);
         }
     }
     return tpoints;

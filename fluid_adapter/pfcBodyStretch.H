@@ -17,6 +17,13 @@ face keep their normal coordinate, so the walls do not move. A direction in
 which the body box touches the domain box (a symmetry plane through the body,
 or the empty direction of a 2D mesh) cannot move: its displacement must be 0.
 
+The body's box grown by rigidMargin moves rigidly (its margin holds an
+O-grid undeformed). With marginSqueezeGap s > 0, once the margin on one side
+of the body would come within s of a wall, the margin and the cells beyond it
+squeeze together in proportion: for a body gap G below M + s the margin there
+is M G/(M + s) and the cells beyond it G s/(M + s), so the body itself can
+reach gaps below rigidMargin.
+
 The displacement comes from the application (setDisplacement); rotation is
 not done by the mesh (docs/moving-body-mesh.md says why and what that means).
 \*---------------------------------------------------------------------------*/
@@ -52,6 +59,10 @@ class pfcBodyStretch
     scalar rigidMargin_;
     boundBox rigid_;
 
+    // Below this distance of the rigid box to a wall, the margin on that
+    // side squeezes with the cells beyond it (0: it never squeezes)
+    scalar marginSqueezeGap_;
+
     // Per direction: the body box reaches the domain box's low/high face
     FixedList<bool, 3> touchesLow_;
     FixedList<bool, 3> touchesHigh_;
@@ -61,6 +72,10 @@ class pfcBodyStretch
 
     // The distance of `box` displaced by d to the domain's faces (gap())
     scalar boxGap(const boundBox& box, const vector& d, word& where) const;
+
+    // The margin kept on one side of the body when the body's box is `bodyGap`
+    // from the wall on that side (rigidMargin, or less once squeezed)
+    scalar sideMargin(const scalar bodyGap) const;
 
     // Relative tolerance on the domain size for "touches" and for d = 0
     static constexpr scalar relativeTolerance_ = 1e-9;
@@ -106,7 +121,8 @@ public:
     scalar gap(const vector& d, word& where) const;
 
     //- As gap(), for the box that moves rigidly (the body's box grown by
-    //  rigidMargin): the mesh can follow the body while this stays positive.
+    //  its margin, squeezed near a wall when marginSqueezeGap > 0): the mesh
+    //  can follow the body while this stays positive.
     scalar rigidGap(const vector& d, word& where) const;
 
     //- The displacement of the next mesh update. A component along a

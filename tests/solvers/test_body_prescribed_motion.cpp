@@ -522,3 +522,79 @@ TEST(BodyPrescribedMotion, RigidMarginMovesTheCellsAroundTheBodyRigidly) {
   EXPECT_NE(w.output.find("rigidMargin 0.03 m around the body patch body reaches the domain's z m"), std::string::npos)
       << w.output;
 }
+
+// pfcBodyStretchCoeffs { rigidMargin M; marginSqueezeGap s; }: once the rigid
+// box would come within s of the floor, the margin squeezes with the cells
+// below it (margin M G/(M + s), cells below G s/(M + s) for a body gap G), so
+// the mesh follows the body below M + freezeGap, the old freeze point; the
+// body's points still move rigidly. A squeeze gap larger than the rigid box's
+// distance to a wall at start is an error naming the key.
+TEST(BodyPrescribedMotion, SqueezedMarginLetsTheMeshFollowBelowMarginPlusFreezeGap) {
+  const fs::path dir = copy_body_case("squeeze");
+  const double margin = 0.006, squeeze = 0.006, freeze_gap = 0.0035, vz = -0.1;
+  edit(dir / "case.yaml", R"(PFC_TEST_BODY_VELOCITY=0 0 -0.01)", "PFC_TEST_BODY_VELOCITY=0 0 -0.1");
+  edit(dir / "fluid/constant/couplingProperties", R"(freezeGap\s+[0-9.eE+-]+;)", "freezeGap 0.0035;");
+  std::ofstream(dir / "fluid/constant/dynamicMeshDict", std::ios::app)
+      << "pfcBodyStretchCoeffs { rigidMargin " << margin << "; marginSqueezeGap " << squeeze << "; }\n";
+  const auto r = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  // The mesh follows down to the body gap G at which G s/(M + s) = freezeGap
+  // (7 mm), below M + freezeGap (9.5 mm), where it froze without the squeeze.
+  const double initial_gap = kCentreZ - kHalfSide, follows_to = freeze_gap * (margin + squeeze) / squeeze;
+  const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
+  const auto gap = m.column("body_gap"), frozen = m.column("body_frozen"), time = m.column("time");
+  double lowest_followed = INFINITY;
+  for (std::size_t i = 0; i < time.size(); ++i) {
+    const double requested_gap = initial_gap + vz * time[i];
+    if (requested_gap > follows_to + 1e-9) {
+      EXPECT_NEAR(gap[i], requested_gap, 1e-12) << i;
+      EXPECT_EQ(frozen[i], 0.0) << i;
+      lowest_followed = std::min(lowest_followed, gap[i]);
+    } else if (requested_gap < follows_to - 1e-9) {
+      EXPECT_EQ(frozen[i], 1.0) << i;
+    }
+  }
+  std::printf("the mesh followed the body down to a gap of %.4g mm (margin + freezeGap %.4g mm)\n",
+              1e3 * lowest_followed, 1e3 * (margin + freeze_gap));
+  const double window_step = -vz * 5e-3;  // the gap closes by 0.5 mm per window
+  EXPECT_LE(lowest_followed, follows_to + window_step + 1e-9);
+  EXPECT_LT(lowest_followed, margin + freeze_gap - 3 * window_step);
+  EXPECT_TRUE(std::isfinite(m.column("body_Fz").back()));
+
+  // At t = 0.2 s (gap 8 mm, margin squeezed to 4 mm): the body's points moved
+  // by d, the margin's points linearly onto [G - M', G], those below onto
+  // [0, G - M'].
+  const auto reference = read_points(dir / "fluid/constant/polyMesh/points");
+  const auto points = read_points(dir / "fluid/0.2/polyMesh/points");
+  ASSERT_EQ(points.size(), reference.size());
+  const double t = 0.2, G = initial_gap + vz * t, squeezed = margin * G / (margin + squeeze);
+  const double body_low = kCentreZ - kHalfSide, edge = body_low - margin;
+  double worst = 0;
+  std::size_t in_margin = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const double Z = reference[i].z;
+    if (Z > kCentreZ + kHalfSide) continue;  // above: stretched, as without squeeze
+    double expected;
+    if (Z >= body_low) {
+      expected = Z + vz * t;
+    } else if (Z > edge) {
+      expected = (G - squeezed) + (Z - edge) * squeezed / margin;
+      ++in_margin;
+    } else {
+      expected = Z * (G - squeezed) / edge;
+    }
+    worst = std::max(worst, std::abs(points[i].z - expected));
+  }
+  std::printf("t = 0.2 s: %zu points in the squeezed margin; largest distance from the map %.3e m\n", in_margin, worst);
+  EXPECT_GT(in_margin, 0u);
+  EXPECT_LT(worst, 1e-12);
+
+  const fs::path wide = copy_body_case("squeeze-too-wide");
+  std::ofstream(wide / "fluid/constant/dynamicMeshDict", std::ios::app)
+      << "pfcBodyStretchCoeffs { rigidMargin 0.006; marginSqueezeGap 0.03; }\n";
+  const auto w = run_pfc(wide / "case.yaml");
+  EXPECT_NE(w.exit_code, 0);
+  EXPECT_NE(w.output.find("marginSqueezeGap 0.03 m is more than the rigid box's distance"), std::string::npos)
+      << w.output;
+}
