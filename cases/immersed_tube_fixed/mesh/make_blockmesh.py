@@ -24,11 +24,20 @@ and only the Cartesian blocks, which stay orthogonal, squeeze or stretch.
 Patches: inlet (z = 0), outlet (z = H), sideWalls (x = 0 and W), frontBack
 (y = 0 and DEPTH), tube (the cylinder).
 
+The vertex numbering, the patch sorting and the writer are
+cases/common/blockmesh.py's (mesh/blockmesh.py links to it).
+
 Usage: make_blockmesh.py [--out FILE]   (default: fluid/system/blockMeshDict
 next to this folder)"""
 import argparse
 import math
 import pathlib
+import sys
+
+try:
+    import blockmesh   # mesh/blockmesh.py, a link to cases/common/blockmesh.py: Python looks in this script's folder
+except ModuleNotFoundError as e:
+    sys.exit(f"{__file__}: {e}: put cases/common/blockmesh.py (or a link to it) in {sys.path[0]}")
 
 W, DEPTH, H = 0.088, 0.010, 0.200      # bed width (x), depth (y), height (z) [m]
 XC, ZC, R = 0.044, 0.060, 0.012        # tube centre (x, z) and radius [m]
@@ -42,16 +51,12 @@ N_RADIAL = 12                          # O-grid cells from the tube to the squar
 FIRST_CELL = 1.2e-4                    # radial size of the cells on the tube [m] (d_p / 10)
 
 
-def geometric_ratio(length, first, n):
-    """Ratio r of n cells growing geometrically from `first` to fill `length`."""
-    lo, hi = 1.0, 10.0
-    if first * n >= length:
-        raise ValueError(f"{n} cells of at least {first} m do not fit in {length} m")
-    for _ in range(200):
-        r = 0.5 * (lo + hi)
-        total = first * (r ** n - 1) / (r - 1)
-        lo, hi = (r, hi) if total < length else (lo, r)
-    return 0.5 * (lo + hi)
+def radial_grading(length):
+    """blockMesh's expansion (last / first cell) of the N_RADIAL cells that grow
+    from FIRST_CELL on the tube over a radial edge of `length`."""
+    if FIRST_CELL * N_RADIAL >= length:
+        raise ValueError(f"{N_RADIAL} cells of at least {FIRST_CELL} m do not fit in {length} m")
+    return blockmesh.geometric_ratio(length, FIRST_CELL, N_RADIAL) ** (N_RADIAL - 1)
 
 
 def build():
@@ -60,136 +65,83 @@ def build():
     nx = [N_SIDE, N_HALF, N_HALF, N_SIDE]
     nz = [N_BELOW, N_HALF, N_HALF, N_ABOVE]
     ys = [0.0, DEPTH]
-    vertices, index = [], {}
-
-    def vertex(key, p):
-        if key not in index:
-            index[key] = len(vertices)
-            vertices.append(p)
-        return index[key]
+    mesh = blockmesh.BlockMesh()
 
     def grid(i, k, j):
-        return vertex(("g", i, k, j), (xs[i], ys[j], zs[k]))
+        return mesh.vertex(("g", i, k, j), (xs[i], ys[j], zs[k]))
 
     def on_circle(i, k, j):
-        dx, dz = xs[i] - XC, zs[k] - ZC
-        s = R / math.hypot(dx, dz)
-        return vertex(("c", i, k, j), (XC + dx * s, ys[j], ZC + dz * s))
+        return mesh.vertex(("c", i, k, j), blockmesh.on_sphere((xs[i], ys[j], zs[k]), (XC, ys[j], ZC), R))
 
-    def det(p, q, r, o):
-        a = [p[d] - o[d] for d in range(3)]
-        b = [q[d] - o[d] for d in range(3)]
-        c = [r[d] - o[d] for d in range(3)]
-        return (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
-                + a[2] * (b[0] * c[1] - b[1] * c[0]))
-
-    blocks = []   # (8 vertex ids, (n1, n2, n3), grading text)
     for I in range(4):
         for K in range(4):
             if I in (1, 2) and K in (1, 2):
                 continue
             hexa = [grid(I, K, 0), grid(I + 1, K, 0), grid(I + 1, K, 1), grid(I, K, 1),
                     grid(I, K + 1, 0), grid(I + 1, K + 1, 0), grid(I + 1, K + 1, 1), grid(I, K + 1, 1)]
-            blocks.append((hexa, (nx[I], N_DEPTH, nz[K]), "simpleGrading (1 1 1)"))
+            mesh.blocks.append((hexa, (nx[I], N_DEPTH, nz[K]), "simpleGrading (1 1 1)"))
+
+    def ogrid_hexa(P, Q):   # x1 along the half face P -> Q, x2 from the tube out to the square, x3 along y
+        return [on_circle(*P, 0), on_circle(*Q, 0), grid(*Q, 0), grid(*P, 0),
+                on_circle(*P, 1), on_circle(*Q, 1), grid(*Q, 1), grid(*P, 1)]
 
     # The square's perimeter, counter-clockwise in (x, z) from its lower left corner,
     # as (i, k) grid indices: corners and mid-face points alternate.
     perimeter = [(1, 1), (2, 1), (3, 1), (3, 2), (3, 3), (2, 3), (1, 3), (1, 2)]
-    arcs, tube_faces, radial = {}, [], []
+    tube_faces, radial = [], []
     for n in range(8):
         P, Q = perimeter[n], perimeter[(n + 1) % 8]
         cells_t = nx[min(P[0], Q[0])] if P[1] == Q[1] else nz[min(P[1], Q[1])]
-        # x1 along the half face P -> Q, x2 from the tube out to the square, x3 along y.
-        hexa = [on_circle(*P, 0), on_circle(*Q, 0), grid(*Q, 0), grid(*P, 0),
-                on_circle(*P, 1), on_circle(*Q, 1), grid(*Q, 1), grid(*P, 1)]
-        p = [vertices[v] for v in hexa]
-        if det(p[1], p[3], p[4], p[0]) < 0:   # left-handed: walk the half face the other way
+        hexa = ogrid_hexa(P, Q)
+        if not mesh.right_handed(hexa):   # walk the half face the other way
             P, Q = Q, P
-            hexa = [on_circle(*P, 0), on_circle(*Q, 0), grid(*Q, 0), grid(*P, 0),
-                    on_circle(*P, 1), on_circle(*Q, 1), grid(*Q, 1), grid(*P, 1)]
-            p = [vertices[v] for v in hexa]
-        assert det(p[1], p[3], p[4], p[0]) > 0, f"O-grid block {P}-{Q} is left-handed"
+            hexa = ogrid_hexa(P, Q)
+        assert mesh.right_handed(hexa), f"O-grid block {P}-{Q} is left-handed"
+        p = [mesh.vertices[v] for v in hexa]
         length_p = math.dist(p[0], p[3])
         length_q = math.dist(p[1], p[2])
-        g_p = geometric_ratio(length_p, FIRST_CELL, N_RADIAL) ** (N_RADIAL - 1)
-        g_q = geometric_ratio(length_q, FIRST_CELL, N_RADIAL) ** (N_RADIAL - 1)
+        g_p, g_q = radial_grading(length_p), radial_grading(length_q)
         radial.append((length_p, g_p))
         radial.append((length_q, g_q))
         # edgeGrading: x1 edges (0-1 3-2 7-6 4-5), x2 edges (0-3 1-2 5-6 4-7), x3 edges.
         grading = f"edgeGrading (1 1 1 1 {g_p:.8g} {g_q:.8g} {g_q:.8g} {g_p:.8g} 1 1 1 1)"
-        blocks.append((hexa, (cells_t, N_RADIAL, N_DEPTH), grading))
-        tube_faces.append([hexa[0], hexa[4], hexa[5], hexa[1]])
+        mesh.blocks.append((hexa, (cells_t, N_RADIAL, N_DEPTH), grading))
+        tube_faces.append({hexa[0], hexa[4], hexa[5], hexa[1]})
         for j in (0, 1):
-            a_, b_ = on_circle(*P, j), on_circle(*Q, j)
-            key = tuple(sorted((a_, b_)))
-            pa, pb = vertices[a_], vertices[b_]
-            mx, mz = 0.5 * (pa[0] + pb[0]) - XC, 0.5 * (pa[2] + pb[2]) - ZC
-            s = R / math.hypot(mx, mz)
-            arcs[key] = (XC + mx * s, ys[j], ZC + mz * s)
+            mesh.arc(on_circle(*P, j), on_circle(*Q, j), (XC, ys[j], ZC), R)
 
-    hex_faces = [(0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7)]
-    patches = {"inlet": [], "outlet": [], "sideWalls": [], "frontBack": [], "tube": []}
-    tube_sets = [set(f) for f in tube_faces]
     eps = 1e-12
-    for hexa, _, _ in blocks:
-        for f in hex_faces:
-            face = [hexa[i] for i in f]
-            pts = [vertices[v] for v in face]
-            if set(face) in tube_sets:
-                patches["tube"].append(face)
-            elif all(abs(q[2]) < eps for q in pts):
-                patches["inlet"].append(face)
-            elif all(abs(q[2] - H) < eps for q in pts):
-                patches["outlet"].append(face)
-            elif all(abs(q[0]) < eps for q in pts) or all(abs(q[0] - W) < eps for q in pts):
-                patches["sideWalls"].append(face)
-            elif all(abs(q[1]) < eps for q in pts) or all(abs(q[1] - DEPTH) < eps for q in pts):
-                patches["frontBack"].append(face)
-    # Every block face that no other block shares must have a patch.
-    count = {}
-    for hexa, _, _ in blocks:
-        for f in hex_faces:
-            key = frozenset(hexa[i] for i in f)
-            count[key] = count.get(key, 0) + 1
-    n_boundary = sum(1 for c in count.values() if c == 1)
-    n_given = sum(len(v) for v in patches.values())
-    assert n_boundary == n_given, f"{n_boundary} block faces on the boundary, {n_given} given a patch"
-    return vertices, blocks, arcs, patches, radial
 
+    def patch_of(face, pts):
+        if set(face) in tube_faces:
+            return "tube"
+        if all(abs(q[2]) < eps for q in pts):
+            return "inlet"
+        if all(abs(q[2] - H) < eps for q in pts):
+            return "outlet"
+        if all(abs(q[0]) < eps for q in pts) or all(abs(q[0] - W) < eps for q in pts):
+            return "sideWalls"
+        if all(abs(q[1]) < eps for q in pts) or all(abs(q[1] - DEPTH) < eps for q in pts):
+            return "frontBack"
+        return None
 
-def cell_count(blocks):
-    return sum(n[0] * n[1] * n[2] for _, n, _ in blocks)
+    patches = mesh.boundary_patches(["inlet", "outlet", "sideWalls", "frontBack", "tube"], patch_of)
+    return mesh, patches, radial
 
 
 def write(path):
-    vertices, blocks, arcs, patches, radial = build()
+    mesh, patches, radial = build()
     types = {"inlet": "patch", "outlet": "patch", "sideWalls": "wall", "frontBack": "wall", "tube": "wall"}
     shortest, longest = min(radial), max(radial)
-    out = ["FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }",
-           "// Written by cases/immersed_tube_fixed/mesh/make_blockmesh.py. Do not edit: change the script.",
-           f"// Bed {W * 1e3:g} x {DEPTH * 1e3:g} x {H * 1e3:g} mm (x, y, z), tube R = {R * 1e3:g} mm along y at "
-           f"x = {XC * 1e3:g} mm, z = {ZC * 1e3:g} mm;",
-           f"// O-grid to the square of half size {A * 1e3:g} mm, {N_RADIAL} radial cells from {FIRST_CELL * 1e3:g} mm "
-           f"(grading {shortest[1]:.3g} on the {shortest[0] * 1e3:.2f} mm",
-           f"// mid-face lines, {longest[1]:.3g} on the {longest[0] * 1e3:.2f} mm diagonals); {cell_count(blocks)} cells.",
-           "scale 1;",
-           "vertices", "("]
-    out += [f"    ({p[0]:.10g} {p[1]:.10g} {p[2]:.10g})  // {i}" for i, p in enumerate(vertices)]
-    out += [");", "blocks", "("]
-    for hexa, n, g in blocks:
-        out.append(f"    hex ({' '.join(map(str, hexa))}) ({n[0]} {n[1]} {n[2]}) {g}")
-    out += [");", "edges", "("]
-    out += [f"    arc {a} {b} ({p[0]:.10g} {p[1]:.10g} {p[2]:.10g})" for (a, b), p in arcs.items()]
-    out += [");", "boundary", "("]
-    for name, faces in patches.items():
-        out += [f"    {name}", "    {", f"        type {types[name]};", "        faces", "        ("]
-        out += [f"            ({' '.join(map(str, f))})" for f in faces]
-        out += ["        );", "    }"]
-    out += [");", "mergePatchPairs ();", ""]
-    path = pathlib.Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("\n".join(out))
-    return cell_count(blocks)
+    mesh.write(path, [
+        "// Written by cases/immersed_tube_fixed/mesh/make_blockmesh.py. Do not edit: change the script.",
+        f"// Bed {W * 1e3:g} x {DEPTH * 1e3:g} x {H * 1e3:g} mm (x, y, z), tube R = {R * 1e3:g} mm along y at "
+        f"x = {XC * 1e3:g} mm, z = {ZC * 1e3:g} mm;",
+        f"// O-grid to the square of half size {A * 1e3:g} mm, {N_RADIAL} radial cells from {FIRST_CELL * 1e3:g} mm "
+        f"(grading {shortest[1]:.3g} on the {shortest[0] * 1e3:.2f} mm",
+        f"// mid-face lines, {longest[1]:.3g} on the {longest[0] * 1e3:.2f} mm diagonals); {mesh.cell_count()} cells."],
+        patches, types)
+    return mesh.cell_count()
 
 
 def main():

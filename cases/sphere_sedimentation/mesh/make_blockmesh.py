@@ -10,6 +10,8 @@ the `sphere` geometry of blockMesh) and the cube faces +x, +y, -z and +z.
 One parameter sets the refinement: m, the cells along a quarter-cube edge of
 length a (the cube faces carry m x m or m x 2m cells); every other count
 follows from it, so the levels are the same mesh at another resolution.
+The vertex numbering, the patch sorting and the writer are
+cases/common/blockmesh.py's (mesh/blockmesh.py links to it).
 
 Usage: make_blockmesh.py --level coarse|medium|fine [--height H] [--half-width W]
                         [--open-ends] [--out FILE]
@@ -18,6 +20,12 @@ Usage: make_blockmesh.py --level coarse|medium|fine [--height H] [--half-width W
 import argparse
 import math
 import pathlib
+import sys
+
+try:
+    import blockmesh   # mesh/blockmesh.py, a link to cases/common/blockmesh.py: Python looks in this script's folder
+except ModuleNotFoundError as e:
+    sys.exit(f"{__file__}: {e}: put cases/common/blockmesh.py (or a link to it) in {sys.path[0]}")
 
 # Cells along a quarter-cube edge per level. Around a great circle there are
 # 8 m cells, i.e. 8 m / pi cells per diameter at the surface: 7.6, 12.7, 17.8.
@@ -36,16 +44,6 @@ ABOVE_CELL = 0.3           # cells above the sphere / cube-face cell: that regio
                            # (3.8 times after the 60 mm fall to the terminal velocity)
 
 
-def geometric_ratio(length, first, n):
-    """Ratio r of n cells growing geometrically from `first` to fill `length`."""
-    lo, hi = 0.2, 5.0
-    for _ in range(200):
-        r = 0.5 * (lo + hi)
-        total = first * n if abs(r - 1) < 1e-12 else first * (r ** n - 1) / (r - 1)
-        lo, hi = (r, hi) if total < length else (lo, r)
-    return 0.5 * (lo + hi)
-
-
 def graded(length, first, growth, largest):
     """Cells and blockMesh grading of a segment whose first cell (at its start)
     is `first`, growing by at most `growth` per cell up to `largest`, then
@@ -55,7 +53,7 @@ def graded(length, first, growth, largest):
     grow_len = first * (growth ** n_grow - 1) / (growth - 1)
     if grow_len >= length:
         n = max(1, math.ceil(math.log(1 + length * (growth - 1) / first) / math.log(growth)))
-        r = geometric_ratio(length, first, n)
+        r = blockmesh.geometric_ratio(length, first, n)
         return n, [(1.0, 1.0, r ** (n - 1))]
     n_flat = max(1, round((length - grow_len) / largest))
     n = n_grow + n_flat
@@ -86,23 +84,18 @@ def build(m, height, half_width, open_ends):
     counts_x = [(m, [(1.0, 1.0, 1.0)]), (n_side, side)]
     counts_z = [(n_below, reverse(below)), (2 * m, [(1.0, 1.0, 1.0)]), (n_above, [(1.0, 1.0, 1.0)])]
 
-    vertices, index = [], {}
-
-    def vertex(key, p):
-        if key not in index:
-            index[key] = len(vertices)
-            vertices.append(p)
-        return index[key]
+    mesh = blockmesh.BlockMesh()
+    centre = (0.0, 0.0, CENTRE_Z)
 
     def grid(i, j, k):
-        return vertex(("g", i, j, k), (xs[i], ys[j], zs[k]))
+        return mesh.vertex(("g", i, j, k), (xs[i], ys[j], zs[k]))
 
     def on_sphere(i, j, k):
-        c = (xs[i], ys[j], zs[k] - CENTRE_Z)
-        s = R / math.sqrt(sum(v * v for v in c))
-        return vertex(("s", i, j, k), (c[0] * s, c[1] * s, CENTRE_Z + c[2] * s))
+        return mesh.vertex(("s", i, j, k), blockmesh.on_sphere((xs[i], ys[j], zs[k]), centre, R))
 
-    blocks = []   # (8 vertex ids, (n1, n2, n3), (grading1, grading2, grading3))
+    def simple_grading(g):
+        return f"simpleGrading ({grading_text(g[0])} {grading_text(g[1])} {grading_text(g[2])})"
+
     for I in range(2):
         for J in range(2):
             for K in range(3):
@@ -110,102 +103,60 @@ def build(m, height, half_width, open_ends):
                     continue
                 hexa = [grid(I, J, K), grid(I + 1, J, K), grid(I + 1, J + 1, K), grid(I, J + 1, K),
                         grid(I, J, K + 1), grid(I + 1, J, K + 1), grid(I + 1, J + 1, K + 1), grid(I, J + 1, K + 1)]
-                blocks.append((hexa, (counts_x[I][0], counts_x[J][0], counts_z[K][0]),
-                               (counts_x[I][1], counts_x[J][1], counts_z[K][1])))
+                mesh.blocks.append((hexa, (counts_x[I][0], counts_x[J][0], counts_z[K][0]),
+                                    simple_grading((counts_x[I][1], counts_x[J][1], counts_z[K][1]))))
 
     # O-grid: each cube face that is not a symmetry plane, with the sphere patch under it.
     cube_faces = [[(1, 0, 1), (1, 1, 1), (1, 1, 2), (1, 0, 2)],   # +x
                   [(0, 1, 1), (0, 1, 2), (1, 1, 2), (1, 1, 1)],   # +y
                   [(0, 0, 1), (0, 1, 1), (1, 1, 1), (1, 0, 1)],   # -z
                   [(0, 0, 2), (1, 0, 2), (1, 1, 2), (0, 1, 2)]]   # +z
-    arcs, body_faces = {}, []
+    body_faces = []
     uniform = [(1.0, 1.0, 1.0)]
     for quad in cube_faces:
         inner = [on_sphere(*q) for q in quad]
-        outer = [grid(*q) for q in quad]
-        hexa = inner + outer
-        p = [vertices[v] for v in hexa]
-        e1 = [p[1][d] - p[0][d] for d in range(3)]
-        e2 = [p[3][d] - p[0][d] for d in range(3)]
-        e3 = [p[4][d] - p[0][d] for d in range(3)]
-        cross = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]]
-        assert sum(cross[d] * e3[d] for d in range(3)) > 0, f"O-grid block {quad} is left-handed"
+        hexa = inner + [grid(*q) for q in quad]
+        assert mesh.right_handed(hexa), f"O-grid block {quad} is left-handed"
 
         def cells(a, b):   # along a cube edge: m cells in x or y, 2m in z
             return 2 * m if a[2] != b[2] else m
 
-        blocks.append((hexa, (cells(quad[0], quad[1]), cells(quad[0], quad[3]), n_radial),
-                       (uniform, uniform, [(1.0, 1.0, RADIAL_EXPANSION)])))
-        body_faces.append(inner)
+        mesh.blocks.append((hexa, (cells(quad[0], quad[1]), cells(quad[0], quad[3]), n_radial),
+                            simple_grading((uniform, uniform, [(1.0, 1.0, RADIAL_EXPANSION)]))))
+        mesh.projected.append((inner, "sphere"))
+        body_faces.append(set(inner))
         for a_, b_ in zip(inner, inner[1:] + inner[:1]):
-            key = tuple(sorted((a_, b_)))
-            if key not in arcs:
-                pa, pb = vertices[a_], vertices[b_]
-                mid = [(pa[d] + pb[d]) / 2 - (0, 0, CENTRE_Z)[d] for d in range(3)]
-                s = R / math.sqrt(sum(v * v for v in mid))
-                arcs[key] = (mid[0] * s, mid[1] * s, CENTRE_Z + mid[2] * s)
+            mesh.arc(a_, b_, centre, R)
 
     # Boundary faces by where they lie; the sphere's faces are the body.
-    hex_faces = [(0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7)]
-    patches = {"body": [], "walls": [], "symmetryX": [], "symmetryY": [], "inlet": [], "outlet": []}
-    body_sets = [set(f) for f in body_faces]
-    for hexa, _, _ in blocks:
-        for f in hex_faces:
-            face = [hexa[i] for i in f]
-            pts = [vertices[v] for v in face]
-            if set(face) in body_sets:
-                patches["body"].append(face)
-            elif all(abs(q[0]) < 1e-12 for q in pts):
-                patches["symmetryX"].append(face)
-            elif all(abs(q[1]) < 1e-12 for q in pts):
-                patches["symmetryY"].append(face)
-            elif open_ends and all(abs(q[2]) < 1e-12 for q in pts):
-                patches["inlet"].append(face)
-            elif open_ends and all(abs(q[2] - height) < 1e-12 for q in pts):
-                patches["outlet"].append(face)
-            elif (all(abs(q[0] - half_width) < 1e-12 for q in pts) or all(abs(q[1] - half_width) < 1e-12 for q in pts)
-                  or all(abs(q[2]) < 1e-12 for q in pts) or all(abs(q[2] - height) < 1e-12 for q in pts)):
-                patches["walls"].append(face)
+    def patch_of(face, pts):
+        if set(face) in body_faces:
+            return "body"
+        if all(abs(q[0]) < 1e-12 for q in pts):
+            return "symmetryX"
+        if all(abs(q[1]) < 1e-12 for q in pts):
+            return "symmetryY"
+        if open_ends and all(abs(q[2]) < 1e-12 for q in pts):
+            return "inlet"
+        if open_ends and all(abs(q[2] - height) < 1e-12 for q in pts):
+            return "outlet"
+        if (all(abs(q[0] - half_width) < 1e-12 for q in pts) or all(abs(q[1] - half_width) < 1e-12 for q in pts)
+                or all(abs(q[2]) < 1e-12 for q in pts) or all(abs(q[2] - height) < 1e-12 for q in pts)):
+            return "walls"
+        return None
 
-    n_boundary = sum(len(f) for f in patches.values())
-    n_expected = sum(1 for hexa, _, _ in blocks for f in hex_faces
-                     if sum(set(hexa[i] for i in f) == set(hexb[i] for i in g)
-                            for hexb, _, _ in blocks for g in hex_faces) == 1)
-    assert n_boundary == n_expected, f"{n_expected} block faces on the boundary, {n_boundary} given a patch"
-    return vertices, blocks, arcs, body_faces, {k: v for k, v in patches.items() if v}
+    return mesh, mesh.boundary_patches(["body", "walls", "symmetryX", "symmetryY", "inlet", "outlet"], patch_of)
 
 
 def write(path, level, m, height, half_width, open_ends):
-    vertices, blocks, arcs, body_faces, patches = build(m, height, half_width, open_ends)
+    mesh, patches = build(m, height, half_width, open_ends)
     types = {"body": "wall", "walls": "wall", "symmetryX": "symmetryPlane", "symmetryY": "symmetryPlane",
              "inlet": "patch", "outlet": "patch"}
-    out = ["FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }",
-           f"// Written by cases/sphere_sedimentation/mesh/make_blockmesh.py --level {level}:",
-           f"// quarter of the ten Cate box, sphere R = {R} m at (0 0 {CENTRE_Z}), m = {m} cells per",
-           f"// quarter-cube edge ({8 * m / math.pi:.1f} cells per diameter at the surface). Do not edit.",
-           "scale 1;",
-           "geometry",
-           "{",
-           f"    sphere {{ type sphere; origin (0 0 {CENTRE_Z}); radius {R}; }}",
-           "}",
-           "vertices", "("]
-    out += [f"    ({p[0]:.10g} {p[1]:.10g} {p[2]:.10g})  // {i}" for i, p in enumerate(vertices)]
-    out += [");", "blocks", "("]
-    for hexa, n, g in blocks:
-        out.append(f"    hex ({' '.join(map(str, hexa))}) ({n[0]} {n[1]} {n[2]}) "
-                   f"simpleGrading ({grading_text(g[0])} {grading_text(g[1])} {grading_text(g[2])})")
-    out += [");", "edges", "("]
-    out += [f"    arc {a} {b} ({p[0]:.10g} {p[1]:.10g} {p[2]:.10g})" for (a, b), p in arcs.items()]
-    out += [");", "faces", "("]
-    out += [f"    project ({' '.join(map(str, f))}) sphere" for f in body_faces]
-    out += [");", "boundary", "("]
-    for name, faces in patches.items():
-        out += [f"    {name}", "    {", f"        type {types[name]};", "        faces", "        ("]
-        out += [f"            ({' '.join(map(str, f))})" for f in faces]
-        out += ["        );", "    }"]
-    out += [");", "mergePatchPairs ();", ""]
-    pathlib.Path(path).parent.mkdir(parents=True, exist_ok=True)
-    pathlib.Path(path).write_text("\n".join(out))
+    mesh.write(path, [
+        f"// Written by cases/sphere_sedimentation/mesh/make_blockmesh.py --level {level}:",
+        f"// quarter of the ten Cate box, sphere R = {R} m at (0 0 {CENTRE_Z}), m = {m} cells per",
+        f"// quarter-cube edge ({8 * m / math.pi:.1f} cells per diameter at the surface). Do not edit."],
+        patches, types, geometry={"sphere": f"type sphere; origin (0 0 {CENTRE_Z}); radius {R};"})
 
 
 def main():
