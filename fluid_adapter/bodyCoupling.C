@@ -272,26 +272,26 @@ void BodyCoupling::move(int s, int n, double dt, Foam::volVectorField& U) {
   Foam::vector translation = Foam::Zero;
   if (moving_) {
     const Foam::vector target = d_start_ + f * (d_end_ - d_start_);
+    // Short of a wall the mesh holds the body at the smallest gap it can
+    // take (its rigid box, squeezed or not, and the body both freezeGap from
+    // the wall) along that wall's normal only: it still follows the body
+    // along the wall. A zero freezeGap still keeps the cells valid.
+    const double min_gap = freeze_gap_ > 0 ? freeze_gap_ : 1e-9 * stretch_->referenceDomain().mag();
     Foam::word where;
-    const double g = stretch_->gap(target, where);
-    // The mesh follows while the body and the box that moves rigidly with it
-    // (pfcBodyStretch's rigidMargin) both stay freezeGap from the walls.
-    Foam::word rigidWhere;
-    const double rigid = stretch_->rigidGap(target, rigidWhere);
-    const bool freeze = g < freeze_gap_ || g <= 0 || rigid < freeze_gap_;
+    const Foam::vector allowed = stretch_->limitToGap(target, min_gap, where);
+    const bool freeze = where != "none";
     if (freeze != was_frozen_) {
       if (freeze)
-        Foam::Info << "pfcFluidFoam: the body is " << g << " m from the domain's " << where
-                   << " face and the box that moves rigidly with it (rigidMargin) " << rigid << " m from its "
-                   << rigidWhere << " face; below freezeGap " << freeze_gap_ << " m: the mesh holds its pose"
-                   << Foam::endl;
+        Foam::Info << "pfcFluidFoam: the body comes within freezeGap " << freeze_gap_ << " m of the domain's "
+                   << where << " face (the body, or the box that moves rigidly with it, rigidMargin): the mesh "
+                   << "holds it there along that face's normal and follows it along the face" << Foam::endl;
       else
         Foam::Info << "pfcFluidFoam: the body is back above freezeGap: the mesh follows it again" << Foam::endl;
       was_frozen_ = freeze;
     }
     report_.frozen = report_.frozen || freeze;
     const Foam::vector previous = d_applied_;
-    if (!freeze) d_applied_ = target;
+    d_applied_ = allowed;
     stretch_->setDisplacement(d_applied_);
     mesh_.update();
     translation = (d_applied_ - previous) / dt;

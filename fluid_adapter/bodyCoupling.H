@@ -32,7 +32,7 @@ struct BodyReport {
   bool present = false;
   Foam::vector centre = Foam::Zero;  // [m] centre of the body in the mesh (the pose the mesh holds)
   double gap = 0;                    // [m] smallest body-box to domain-face distance along moving directions
-  bool frozen = false;               // the mesh held its pose in this window (gap below freezeGap)
+  bool frozen = false;               // the mesh held the body short of a wall in this window (freezeGap)
   Foam::vector force = Foam::Zero;   // [N] whole body (mirror images summed)
   Foam::vector torque = Foam::Zero;  // [N m] about the centre
 };
@@ -64,8 +64,9 @@ class BodyCoupling {
   void set_target(const double* kinematics, std::size_t count, std::uint64_t window);
 
   // Substep s (0-based) of n: moves the mesh to the pose interpolated between
-  // the previous and the target pose (mesh.update()), or holds it when the
-  // gap falls below freezeGap, then sets U on the body patch to the mesh's
+  // the previous and the target pose (mesh.update()), held along a wall's
+  // normal where the gap would fall below freezeGap (pfcBodyStretch::
+  // limitToGap), then sets U on the body patch to the mesh's
   // translation velocity plus w x (x_face - x_centre).
   void move(int s, int n, double dt, Foam::volVectorField& U);
 

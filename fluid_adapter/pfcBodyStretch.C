@@ -146,7 +146,7 @@ void Foam::pfcBodyStretch::attach(const label patchID)
 
 Foam::scalar Foam::pfcBodyStretch::gap(const vector& d, word& where) const
 {
-    return boxGap(body_, d, where);
+    return smallestGap(d, false, where);
 }
 
 
@@ -162,40 +162,14 @@ Foam::scalar Foam::pfcBodyStretch::sideMargin(const scalar bodyGap) const
 
 Foam::scalar Foam::pfcBodyStretch::rigidGap(const vector& d, word& where) const
 {
-    if (marginSqueezeGap_ <= 0)
-    {
-        return boxGap(rigid_, d, where);
-    }
-    // Each side's rigid box edge is the body's edge less that side's margin.
-    scalar smallest = GREAT;
-    where = "none";
-    for (direction i = 0; i < 3; ++i)
-    {
-        if (!movable(i))
-        {
-            continue;
-        }
-        const scalar low = body_.min()[i] + d[i] - domain_.min()[i];
-        const scalar high = domain_.max()[i] - body_.max()[i] - d[i];
-        if (low - sideMargin(low) < smallest)
-        {
-            smallest = low - sideMargin(low);
-            where = word(axisName[i]) + " min";
-        }
-        if (high - sideMargin(high) < smallest)
-        {
-            smallest = high - sideMargin(high);
-            where = word(axisName[i]) + " max";
-        }
-    }
-    return smallest;
+    return smallestGap(d, true, where);
 }
 
 
-Foam::scalar Foam::pfcBodyStretch::boxGap
+Foam::scalar Foam::pfcBodyStretch::smallestGap
 (
-    const boundBox& box,
     const vector& d,
+    const bool rigidBox,
     word& where
 ) const
 {
@@ -207,20 +181,67 @@ Foam::scalar Foam::pfcBodyStretch::boxGap
         {
             continue;
         }
-        const scalar low = box.min()[i] + d[i] - domain_.min()[i];
-        const scalar high = domain_.max()[i] - box.max()[i] - d[i];
-        if (low < smallest)
+        for (const bool low : {true, false})
         {
-            smallest = low;
-            where = word(axisName[i]) + " min";
-        }
-        if (high < smallest)
-        {
-            smallest = high;
-            where = word(axisName[i]) + " max";
+            // The body's gap on this side; the rigid box's edge is that
+            // side's margin (squeezed or not) closer to the wall.
+            const scalar bodyGap =
+                low
+              ? body_.min()[i] + d[i] - domain_.min()[i]
+              : domain_.max()[i] - body_.max()[i] - d[i];
+            const scalar g = rigidBox ? bodyGap - sideMargin(bodyGap) : bodyGap;
+            if (g < smallest)
+            {
+                smallest = g;
+                where = word(axisName[i]) + (low ? " min" : " max");
+            }
         }
     }
     return smallest;
+}
+
+
+Foam::vector Foam::pfcBodyStretch::limitToGap
+(
+    const vector& d,
+    const scalar minGap,
+    word& where
+) const
+{
+    // The smallest body gap G on a side at which the rigid box's gap there,
+    // G - sideMargin(G) (increasing in G), is still minGap.
+    scalar smallestBodyGap = rigidMargin_ + minGap;
+    if (marginSqueezeGap_ > 0 && minGap < marginSqueezeGap_)
+    {
+        smallestBodyGap =
+            minGap*(rigidMargin_ + marginSqueezeGap_)/marginSqueezeGap_;
+    }
+    smallestBodyGap = max(smallestBodyGap, minGap);
+
+    vector limited = d;
+    where = "none";
+    for (direction i = 0; i < 3; ++i)
+    {
+        if (!movable(i))
+        {
+            continue;
+        }
+        const scalar lowest =
+            min(smallestBodyGap - (body_.min()[i] - domain_.min()[i]), 0);
+        const scalar highest =
+            max((domain_.max()[i] - body_.max()[i]) - smallestBodyGap, 0);
+        if (limited[i] < lowest)
+        {
+            limited[i] = lowest;
+            where = word(axisName[i]) + " min";
+        }
+        else if (limited[i] > highest)
+        {
+            limited[i] = highest;
+            where = word(axisName[i]) + " max";
+        }
+    }
+    return limited;
 }
 
 

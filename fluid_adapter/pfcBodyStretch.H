@@ -70,8 +70,10 @@ class pfcBodyStretch
     // The body's current displacement from its reference position [m]
     vector displacement_;
 
-    // The distance of `box` displaced by d to the domain's faces (gap())
-    scalar boxGap(const boundBox& box, const vector& d, word& where) const;
+    // The smallest distance to the domain's faces, over the movable
+    // directions, of the body's box displaced by d, or of its rigid box
+    // (each side's margin, squeezed or not, nearer the wall)
+    scalar smallestGap(const vector& d, const bool rigidBox, word& where) const;
 
     // The margin kept on one side of the body when the body's box is `bodyGap`
     // from the wall on that side (rigidMargin, or less once squeezed)
@@ -124,6 +126,13 @@ public:
     //  its margin, squeezed near a wall when marginSqueezeGap > 0): the mesh
     //  can follow the body while this stays positive.
     scalar rigidGap(const vector& d, word& where) const;
+
+    //- d with each movable component limited so that, along it, the body's
+    //  box and the rigid box both keep at least minGap from the walls (the
+    //  map is separable: each direction is limited on its own). `where`
+    //  names the last face limited ("none": d is returned unchanged). The
+    //  limits never exclude the reference pose d = 0.
+    vector limitToGap(const vector& d, const scalar minGap, word& where) const;
 
     //- The displacement of the next mesh update. A component along a
     //  direction that cannot move, or one that puts the body box on or

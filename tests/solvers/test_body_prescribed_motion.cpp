@@ -336,7 +336,7 @@ TEST(BodyPrescribedMotion, MeshHoldsItsPoseBelowTheFreezeGap) {
   }
   EXPECT_EQ(frozen.back(), 1.0);
   EXPECT_TRUE(std::isfinite(m.column("body_Fz").back()));
-  EXPECT_NE(read_file(dir / "run/logs/fluid.log").find("below freezeGap 0.008 m: the mesh holds its pose"),
+  EXPECT_NE(read_file(dir / "run/logs/fluid.log").find("comes within freezeGap 0.008 m of the domain's z min face"),
             std::string::npos);
 }
 

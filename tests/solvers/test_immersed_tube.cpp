@@ -112,7 +112,8 @@ TEST(ImmersedTubeFree, WithoutParticlesTheTubeFallsAndTheMeshFollows) {
   const std::string& report = check.output;
   EXPECT_LE(number_after(report, R"(in the (?:\d+) windows it followed ([-+0-9.eE]+) m)"), 1e-9)
       << "distance between the mesh's tube and the tube's pose [m]";
-  EXPECT_GT(number_after(report, R"(frozen in (\d+) windows)"), 0) << "the mesh freezes near the distributor";
+  EXPECT_GT(number_after(report, R"(held short of a wall in (\d+) windows)"), 0)
+      << "the mesh holds the tube short of the distributor";
   EXPECT_LE(std::abs(number_after(report, R"(in vacuum [0-9.]+ mm: ([-+0-9.]+)%)")), 3.0)
       << "the drop until the first wall contact against free fall [%]";
   EXPECT_LE(number_after(report, R"(without wall contact ([-+0-9.eE]+) m g dt)"), 1e-6);
