@@ -166,11 +166,14 @@ void ParticleCoupling::update_void_fraction(Foam::volScalarField& voidfraction, 
 // neighbour cells. Done here on each particle's weights, so the volume and the
 // momentum of every particle stay whole; what moved is reported. Each pass
 // works from the solid fractions at its start: every overfull cell keeps the
-// share `keep` of what each particle has in it and gives the rest to its
-// neighbours by the room they have. That map is the same for every particle,
-// so the cells' new solid volume follows from the cells alone, and only the
-// particles with weight in an overfull cell are touched (a jam against a
-// frozen body can need many passes over a few hundred of 20,000 particles).
+// share `keep` of what each particle has in it and gives the rest to the
+// nearest cells with room (breadth first over the cell neighbours, one layer
+// at a time, by the room each has; overfull cells claim room in turn, so no
+// cell is filled past the cap). That map is the same for every particle, so
+// the cells' new solid volume follows from the cells alone, and only the
+// particles with weight in an overfull cell are touched. Reaching the room a
+// few cells away in one pass matters next to a body held short of a wall,
+// where the cells are squeezed thin and every neighbour is full.
 void ParticleCoupling::limit_solid_fraction(CouplingReport& report) {
   const std::size_t n = particles_.size();
   const auto& V = mesh_.V();
@@ -188,36 +191,54 @@ void ParticleCoupling::limit_solid_fraction(CouplingReport& report) {
   std::vector<std::vector<CellWeight>> rows(n);
   for (std::size_t i = 0; i < n; ++i) rows[i].assign(weights_.begin() + offset_[i], weights_.begin() + offset_[i + 1]);
   std::vector<int> slot(static_cast<std::size_t>(cells), -1);  // index in `over` of an overfull cell
+  std::vector<int> seen(static_cast<std::size_t>(cells), -1);  // the search (overfull cell) that visited a cell
+  int search = 0;
   for (int pass = 0; pass < 50; ++pass) {
     struct Overfull {
       Foam::label cell;
       double keep;
-      std::vector<CellWeight> shares;  // neighbour, share of the excess
+      std::vector<CellWeight> shares;  // cell with room, share of what the cell gives
     };
     std::vector<Overfull> over;
+    // The room each cell has left, as the overfull cells claim it in turn.
+    Foam::scalarField next(solid);
     for (Foam::label c = 0; c < cells; ++c) {
       if (!overfull(c)) continue;
-      Overfull o{c, solid_fraction_max_ * V[c] / solid[c], {}};
-      // By the room each neighbour has left (evenly when none has room: the
-      // next pass moves it further).
-      const auto& nbs = mesh_.cellCells()[c];
-      double room = 0;
-      for (const Foam::label nb : nbs) room += std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0);
-      for (const Foam::label nb : nbs) {
-        const double share =
-            room > 0 ? std::max(solid_fraction_max_ * V[nb] - solid[nb], 0.0) / room : 1.0 / nbs.size();
-        if (share > 0) o.shares.push_back({nb, share});
+      const double excess = solid[c] - solid_fraction_max_ * V[c];
+      Overfull o{c, 1.0, {}};
+      std::vector<Foam::label> layer{c}, found;
+      std::vector<double> room;
+      double total = 0;
+      ++search;
+      seen[static_cast<std::size_t>(c)] = search;
+      while (total < excess && !layer.empty()) {
+        std::vector<Foam::label> outer;
+        for (const Foam::label l : layer)
+          for (const Foam::label nb : mesh_.cellCells()[l]) {
+            if (seen[static_cast<std::size_t>(nb)] == search) continue;
+            seen[static_cast<std::size_t>(nb)] = search;
+            outer.push_back(nb);
+            const double r = solid_fraction_max_ * V[nb] - next[nb];
+            if (r > 0) {
+              found.push_back(nb);
+              room.push_back(r);
+              total += r;
+            }
+          }
+        layer.swap(outer);
       }
+      if (total <= 0) continue;  // no room anywhere: the whole mesh is at the cap
+      const double given = std::min(excess, total);
+      o.keep = (solid[c] - given) / solid[c];
+      for (std::size_t k = 0; k < found.size(); ++k) {
+        o.shares.push_back({found[k], room[k] / total});
+        next[found[k]] += given * room[k] / total;
+      }
+      next[c] -= given;
       slot[static_cast<std::size_t>(c)] = static_cast<int>(over.size());
       over.push_back(std::move(o));
     }
     if (over.empty()) break;
-    Foam::scalarField next(solid);
-    for (const auto& o : over) {
-      const double excess = solid[o.cell] * (1 - o.keep);
-      next[o.cell] -= excess;
-      for (const auto& sh : o.shares) next[sh.cell] += excess * sh.weight;
-    }
     for (std::size_t i = 0; i < n; ++i) {
       std::vector<CellWeight>& row = rows[i];
       const bool touched = std::any_of(row.begin(), row.end(), [&](const CellWeight& cw) {
