@@ -1,4 +1,4 @@
-# Bubbling bed with a free immersed tube (paper section 3.3.2), LONG run: as case.yaml, 0.3 s coupled (600 windows;
+# Bubbling bed with a free immersed tube (paper section 3.3.2), LONG run: as case.yaml, 0.52 s coupled (1040 windows;
 # the paper's Fig. 12 spans 0.03-0.52 s).
 # Starts from the settled bed that a run of case.yaml wrote (dem/settled.restart),
 # so it skips the 0.3 s of settling. Output: fluid_long/ (a copy of fluid/ made by
@@ -7,7 +7,7 @@ pfc_case: 1
 name: immersed_tube_free_long
 time:
   window: 5.0e-4               # one fluid step, 100 DEM steps, 10 body steps [s]
-  end: 0.3
+  end: 0.52
 transport:
   type: zmq
   timeout: 60
