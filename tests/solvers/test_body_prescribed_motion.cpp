@@ -89,6 +89,16 @@ std::vector<std::pair<double, fs::path>> moved_meshes(const fs::path& fluid) {
   return out;
 }
 
+// The case with `pfcBodyStretchCoeffs { COEFFS }` appended to its
+// dynamicMeshDict stops with an error containing `message`.
+void expect_stretch_coeffs_refused(const std::string& tag, const std::string& coeffs, const std::string& message) {
+  const fs::path dir = copy_body_case(tag);
+  std::ofstream(dir / "fluid/constant/dynamicMeshDict", std::ios::app) << "pfcBodyStretchCoeffs { " << coeffs << " }\n";
+  const auto r = run_pfc(dir / "case.yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+}
+
 double max_of(const std::vector<double>& v) {
   double m = -INFINITY;
   for (double x : v) m = std::max(m, x);
@@ -514,13 +524,8 @@ TEST(BodyPrescribedMotion, RigidMarginMovesTheCellsAroundTheBodyRigidly) {
   const auto m = read_csv(dir / "fluid/postProcessing/pfc/monitors.csv");
   EXPECT_LT(max_of(m.column("max_non_orthogonality")), 1e-3) << "the mesh stays Cartesian";
 
-  const fs::path wide = copy_body_case("margin-too-wide");
-  std::ofstream(wide / "fluid/constant/dynamicMeshDict", std::ios::app)
-      << "pfcBodyStretchCoeffs { rigidMargin 0.03; }\n";
-  const auto w = run_pfc(wide / "case.yaml");
-  EXPECT_NE(w.exit_code, 0);
-  EXPECT_NE(w.output.find("rigidMargin 0.03 m around the body patch body reaches the domain's z m"), std::string::npos)
-      << w.output;
+  expect_stretch_coeffs_refused("margin-too-wide", "rigidMargin 0.03;",
+                                "rigidMargin 0.03 m around the body patch body reaches the domain's z m");
 }
 
 // pfcBodyStretchCoeffs { rigidMargin M; marginSqueezeGap s; }: once the rigid
@@ -590,11 +595,6 @@ TEST(BodyPrescribedMotion, SqueezedMarginLetsTheMeshFollowBelowMarginPlusFreezeG
   EXPECT_GT(in_margin, 0u);
   EXPECT_LT(worst, 1e-12);
 
-  const fs::path wide = copy_body_case("squeeze-too-wide");
-  std::ofstream(wide / "fluid/constant/dynamicMeshDict", std::ios::app)
-      << "pfcBodyStretchCoeffs { rigidMargin 0.006; marginSqueezeGap 0.03; }\n";
-  const auto w = run_pfc(wide / "case.yaml");
-  EXPECT_NE(w.exit_code, 0);
-  EXPECT_NE(w.output.find("marginSqueezeGap 0.03 m is more than the rigid box's distance"), std::string::npos)
-      << w.output;
+  expect_stretch_coeffs_refused("squeeze-too-wide", "rigidMargin 0.006; marginSqueezeGap 0.03;",
+                                "marginSqueezeGap 0.03 m is more than the rigid box's distance");
 }
