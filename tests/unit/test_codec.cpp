@@ -284,6 +284,30 @@ TEST(Handshake, MalformedHelloNamesTheProblem) {
   }
 }
 
+// An integer key holding a float, a negative or an out-of-range number is a
+// DecodeError naming the key and the range (the fuzzer found a hello whose
+// protocol_version 2.6e48 reached a narrowing conversion).
+TEST(Handshake, IntegerKeysOutOfRangeAreRefused) {
+  const std::string base = encode_hello(Hello{"dem", "dem", 2, {"particle_state"}, {}, "hash", 42, "node1", ""});
+  const auto with = [&](const std::string& value) {
+    std::string text = base;
+    const std::string key = "\"protocol_version\":2";
+    const auto at = text.find(key);
+    EXPECT_NE(at, std::string::npos) << text;
+    return text.replace(at, key.size(), "\"protocol_version\":" + value);
+  };
+  EXPECT_EQ(decode_hello(with("65535")).protocol_version, 65535);
+  for (const std::string bad : {"2555555555555555555555555555555555555555555555555", "65536", "-1", "2.5", "\"2\""}) {
+    try {
+      decode_hello(with(bad));
+      ADD_FAILURE() << "protocol_version " << bad << " was accepted";
+    } catch (const DecodeError& e) {
+      EXPECT_NE(std::string(e.what()).find("key 'protocol_version'"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("not an integer in [0, 65535]"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // Checksum trailer (kFlagChecksumTrailer): the flag's rules in the header, the
 // trailer frame itself, and the whole-message form, which carries its checksum
 // in the header.

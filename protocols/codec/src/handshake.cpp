@@ -2,6 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <type_traits>
+#include <vector>
+
 #include "pfc/protocol/codec.hpp"
 
 namespace pfc::protocol {
@@ -16,13 +22,59 @@ json parse(const std::string& text, const char* what) {
   }
 }
 
+// An integer of type T, refused unless the JSON number is an integer in T's
+// range: nlohmann's conversion of a float or of an out-of-range integer to a
+// narrower type is undefined or wraps.
+template <class T>
+T integer(const json& v, const char* key, const char* what) {
+  const auto refuse = [&] {
+    return DecodeError(std::string(what) + " message: key '" + key + "' is " + v.dump() + ", not an integer in [" +
+                       std::to_string(std::numeric_limits<T>::min()) + ", " +
+                       std::to_string(std::numeric_limits<T>::max()) + "]");
+  };
+  if (v.is_number_unsigned()) {
+    const auto u = v.get<std::uint64_t>();
+    if (u > static_cast<std::uint64_t>(std::numeric_limits<T>::max())) throw refuse();
+    return static_cast<T>(u);
+  }
+  if (v.is_number_integer()) {
+    const auto i = v.get<std::int64_t>();
+    if constexpr (std::is_unsigned_v<T>) {
+      if (i < 0 || static_cast<std::uint64_t>(i) > static_cast<std::uint64_t>(std::numeric_limits<T>::max()))
+        throw refuse();
+    } else {
+      if (i < static_cast<std::int64_t>(std::numeric_limits<T>::min()) ||
+          i > static_cast<std::int64_t>(std::numeric_limits<T>::max()))
+        throw refuse();
+    }
+    return static_cast<T>(i);
+  }
+  throw refuse();
+}
+
+// A list of integers, whose elements get the same range check.
+template <class T>
+struct is_integer_list : std::false_type {};
+template <class E>
+struct is_integer_list<std::vector<E>> : std::bool_constant<std::is_integral_v<E> && !std::is_same_v<E, bool>> {};
+
 template <class T>
 T take(const json& j, const char* key, const char* what) {
   if (!j.is_object() || !j.contains(key)) throw DecodeError(std::string(what) + " message lacks the key '" + key + "'");
-  try {
-    return j.at(key).get<T>();
-  } catch (const json::exception& e) {
-    throw DecodeError(std::string(what) + " message: key '" + key + "' has the wrong type: " + e.what());
+  const json& v = j.at(key);
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    return integer<T>(v, key, what);
+  } else if constexpr (is_integer_list<T>::value) {
+    if (!v.is_array()) throw DecodeError(std::string(what) + " message: key '" + key + "' is not an array");
+    T out;
+    for (const auto& e : v) out.push_back(integer<typename T::value_type>(e, key, what));
+    return out;
+  } else {
+    try {
+      return v.get<T>();
+    } catch (const json::exception& e) {
+      throw DecodeError(std::string(what) + " message: key '" + key + "' has the wrong type: " + e.what());
+    }
   }
 }
 }  // namespace
