@@ -56,7 +56,6 @@ Foam::pfcBodyStretch::pfcBodyStretch
     domain_(points0_, true),
     body_(),
     rigidMargin_(coeffDict().getOrDefault<scalar>("rigidMargin", 0)),
-    rigid_(),
     marginSqueezeGap_
     (
         coeffDict().getOrDefault<scalar>("marginSqueezeGap", 0)
@@ -111,17 +110,9 @@ void Foam::pfcBodyStretch::attach(const label patchID)
         touchesLow_[i] = body_.min()[i] - domain_.min()[i] <= tol;
         touchesHigh_[i] = domain_.max()[i] - body_.max()[i] <= tol;
     }
-    rigid_ = body_;
-    for (direction i = 0; i < 3; ++i)
-    {
-        if (movable(i))
-        {
-            rigid_.min()[i] -= rigidMargin_;
-            rigid_.max()[i] += rigidMargin_;
-        }
-    }
+    // The rigid box's distance to the walls at start, its margin whole.
     word where;
-    const scalar g = rigidGap(Zero, where);
+    const scalar g = gap(Zero, where) - rigidMargin_;
     if (g <= tol)
     {
         FatalIOErrorInFunction(coeffDict())
@@ -305,8 +296,8 @@ Foam::tmp<Foam::pointField> Foam::pfcBodyStretch::curPoints() const
         const scalar hi = domain_.max()[i];
         const scalar bodyLow = body_.min()[i] - lo;
         const scalar bodyHigh = hi - body_.max()[i];
-        const scalar edgeLow = rigid_.min()[i] - lo;
-        const scalar edgeHigh = hi - rigid_.max()[i];
+        const scalar edgeLow = bodyLow - rigidMargin_;
+        const scalar edgeHigh = bodyHigh - rigidMargin_;
         const scalar bodyLow1 = bodyLow + d;
         const scalar bodyHigh1 = bodyHigh - d;
         const scalar edgeLow1 = bodyLow1 - sideMargin(bodyLow1);

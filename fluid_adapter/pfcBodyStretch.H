@@ -51,13 +51,12 @@ class pfcBodyStretch
     boundBox domain_;
     boundBox body_;
 
-    // The box that moves rigidly with the body: the body's box grown by
+    // The box that moves rigidly with the body is the body's box grown by
     // rigidMargin (pfcBodyStretchCoeffs) along the directions it may move.
     // A margin that holds the body-fitted cells around the body (an O-grid)
     // keeps them undeformed: only the cells between this box and the walls
     // stretch or squeeze, which on a Cartesian background stay orthogonal.
     scalar rigidMargin_;
-    boundBox rigid_;
 
     // Below this distance of the rigid box to a wall, the margin on that
     // side squeezes with the cells beyond it (0: it never squeezes)
