@@ -206,9 +206,8 @@ void ParticleCoupling::limit_solid_fraction(CouplingReport& report) {
       if (!overfull(c)) continue;
       const double excess = solid[c] - solid_fraction_max_ * V[c];
       Overfull o{c, 1.0, {}};
-      std::vector<Foam::label> layer{c}, found;
-      std::vector<double> room;
-      double total = 0;
+      std::vector<Foam::label> layer{c};
+      double total = 0;  // the room found so far; o.shares holds it per cell until normalised
       ++search;
       seen[static_cast<std::size_t>(c)] = search;
       while (total < excess && !layer.empty()) {
@@ -220,8 +219,7 @@ void ParticleCoupling::limit_solid_fraction(CouplingReport& report) {
             outer.push_back(nb);
             const double r = solid_fraction_max_ * V[nb] - next[nb];
             if (r > 0) {
-              found.push_back(nb);
-              room.push_back(r);
+              o.shares.push_back({nb, r});
               total += r;
             }
           }
@@ -230,9 +228,9 @@ void ParticleCoupling::limit_solid_fraction(CouplingReport& report) {
       if (total <= 0) continue;  // no room anywhere: the whole mesh is at the cap
       const double given = std::min(excess, total);
       o.keep = (solid[c] - given) / solid[c];
-      for (std::size_t k = 0; k < found.size(); ++k) {
-        o.shares.push_back({found[k], room[k] / total});
-        next[found[k]] += given * room[k] / total;
+      for (auto& sh : o.shares) {
+        sh.weight /= total;
+        next[sh.cell] += given * sh.weight;
       }
       next[c] -= given;
       slot[static_cast<std::size_t>(c)] = static_cast<int>(over.size());
