@@ -8,6 +8,7 @@ openfoam_add_application(pfcFluidFoam
     couplingMonitor.C
     bodyCoupling.C
     pfcBodyStretch.C
+    pfcDistributorPressure.C
     meshQuality.C
     voidfraction/voidFractionModel.C
     voidfraction/centreVoidFraction.C

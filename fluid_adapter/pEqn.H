@@ -51,11 +51,25 @@ auto givenFlux = [&](const label patchi)
         voidfraction.boundaryField()[patchi]*(U.boundaryField()[patchi] & mesh.Sf().boundaryField()[patchi])
     );
 };
+// A distributor plate (pfcDistributorPressure) is not: its flux follows the face
+// pressure, in the pressure equation itself, from the flux without the pressure
+// and the conductance it is given here; its U (pressureInletVelocity) follows.
 auto fluxIsGiven = [&](const label patchi)
 {
     return !U.boundaryField()[patchi].coupled()
+        && !isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi])
         && (U.boundaryField()[patchi].fixesValue() || isA<fixedFluxPressureFvPatchScalarField>(p.boundaryField()[patchi]));
 };
+forAll(p.boundaryField(), patchi)
+{
+    if (isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
+    {
+        refCast<pfcDistributorPressureFvPatchScalarField>(p.boundaryFieldRef()[patchi]).setFluxWithoutPressure
+        (
+            qHbyA.boundaryField()[patchi], Kf.boundaryField()[patchi]
+        );
+    }
+}
 forAll(U.boundaryField(), patchi)
 {
     if (!fluxIsGiven(patchi))
@@ -135,6 +149,19 @@ while (pimple.correctNonOrthogonal())
         );
         gradp.correctBoundaryConditions();
         U = HbyA + rAU*voidfraction*(g - gradp);
+        // A distributor plate's velocity is that of its new flux (interstitial).
+        // Set here, since pressureInletVelocity would take the flux of the last
+        // corrector: the conductance's ddt matrix above already updated U's
+        // conditions in this corrector.
+        forAll(p.boundaryField(), patchi)
+        {
+            if (isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
+            {
+                const fvPatch& patch = mesh.boundary()[patchi];
+                U.boundaryFieldRef()[patchi] ==
+                    patch.nf()*phi.boundaryField()[patchi]/(voidfraction.boundaryField()[patchi]*patch.magSf());
+            }
+        }
         U.correctBoundaryConditions();
         if (Uf.valid())
         {

@@ -30,6 +30,8 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "constrainHbyA.H"
 #include "constrainPressure.H"
 #include "fixedFluxPressureFvPatchScalarField.H"
+#include "pfcDistributorPressure.H"
+#include "pressureInletVelocityFvPatchVectorField.H"
 #include "seriesFaceInterpolation.H"
 #include "fixedValueFvPatchFields.H"
 #include "zeroGradientFvPatchFields.H"
@@ -149,6 +151,24 @@ int main(int argc, char *argv[])
 
         pfc::fluid::BodyCoupling body(mesh, couplingProperties, rhoFluid.value());
         body.check_velocity_condition(U);
+        // A distributor plate sets the flux through its faces from their pressure
+        // (pfcDistributorPressure.H); the velocity there must be the flux's.
+        forAll(p.boundaryField(), patchi)
+        {
+            if (!isA<Foam::pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
+            {
+                continue;
+            }
+            refCast<const Foam::pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]).checkCoeffs();
+            if (!isA<Foam::pressureInletVelocityFvPatchVectorField>(U.boundaryField()[patchi]))
+            {
+                throw pfc::UserError(fmt::format(
+                    "{}: patch '{}' has type {}, but p there is pfcDistributorPressure (a distributor plate, "
+                    "whose flux follows the face pressure); set 'type pressureInletVelocity;' on that patch",
+                    U.objectPath().c_str(), mesh.boundary()[patchi].name().c_str(),
+                    U.boundaryField()[patchi].type().c_str()));
+            }
+        }
         // Particles (a DEM) by default; a body case couples none unless it says
         // particles true (the body among particles).
         const bool withParticles = couplingProperties.getOrDefault<bool>("particles", !body.present());
