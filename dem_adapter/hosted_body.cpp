@@ -4,6 +4,7 @@
 #include "pfc/protocol/fields.hpp"
 #include "pfc/rigidbody/kinematics_row.hpp"
 #include "pfc/rigidbody/received_forces.hpp"
+#include "pfc/rigidbody/window_fluid_wrench.hpp"
 
 namespace pfc::dem {
 namespace {
@@ -29,13 +30,12 @@ HostedBody::HostedBody(const rigidbody::BodyConfig& config, BodyCoupling& mesh, 
 void HostedBody::start_window(const pfc::client::Participant& p, const pfc::client::Window& w) {
   fluid_ = {};
   if (fluid_coupled_) {
+    std::optional<rigidbody::Wrench> received;
     if (p.has(BodyTraction::name)) {
       const auto view = p.read(BodyTraction::name);
-      fluid_ = rigidbody::wrench_from_field(view.f64(), view.count(), BodyTraction::name, view.header->sync_point);
-    } else {
-      fluid_ = body_.fluid_holding_the_body();
+      received = rigidbody::wrench_from_field(view.f64(), view.count(), BodyTraction::name, view.header->sync_point);
     }
-    guard_.check(w.index, body_.fluid_acceleration(fluid_));
+    fluid_ = rigidbody::window_fluid_wrench(body_, received, guard_, w.index);
   }
   body_.begin_window();
 }

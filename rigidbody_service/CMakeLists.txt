@@ -17,6 +17,7 @@ add_library(pfc_rigidbody STATIC
   src/body_config.cpp
   src/body_simulation.cpp
   src/received_forces.cpp
+  src/window_fluid_wrench.cpp
   src/kinematics_row.cpp
   src/trajectory_writer.cpp)
 target_include_directories(pfc_rigidbody PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

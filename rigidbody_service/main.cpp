@@ -24,6 +24,7 @@
 #include "pfc/rigidbody/kinematics_row.hpp"
 #include "pfc/rigidbody/received_forces.hpp"
 #include "pfc/rigidbody/trajectory_writer.hpp"
+#include "pfc/rigidbody/window_fluid_wrench.hpp"
 
 namespace {
 
@@ -32,10 +33,11 @@ using pfc::protocol::fields::BodyTraction;
 using pfc::protocol::fields::ContactForces;
 using pfc::rigidbody::Wrench;
 
-// The received force and torque of `field`, zero when it is not there
+// The received force and torque of `field`, none when it is not there
 // (window 0, or a field the case does not give).
-Wrench received(const pfc::client::Participant& p, const std::vector<std::string>& needs, const char* field) {
-  if (std::find(needs.begin(), needs.end(), field) == needs.end() || !p.has(field)) return {};
+std::optional<Wrench> received(const pfc::client::Participant& p, const std::vector<std::string>& needs,
+                               const char* field) {
+  if (std::find(needs.begin(), needs.end(), field) == needs.end() || !p.has(field)) return std::nullopt;
   const auto view = p.read(field);
   return pfc::rigidbody::wrench_from_field(view.f64(), view.count(), field, view.header->sync_point);
 }
@@ -131,16 +133,12 @@ int main(int argc, char** argv) {
     std::uint64_t windows = 0;
     const bool fluid_coupled = std::find(needs.begin(), needs.end(), BodyTraction::name) != needs.end();
     while (participant->next_window(w)) {
-      Wrench fluid = received(*participant, needs, BodyTraction::name);
-      // The start-up window: the fluid's first traction comes at its end. A
-      // body released in a fluid at rest feels the fluid's pressure at once, so
-      // a window of free fall without it would be an impulsive start (the
-      // fluid's history force remembers it for the rest of the run); the fluid
-      // holds the body for that window instead: no acceleration, gravity
-      // balanced, the initial velocities kept.
-      if (fluid_coupled && !participant->has(BodyTraction::name)) fluid = body.fluid_holding_the_body();
-      const Wrench dem = received(*participant, needs, ContactForces::name);
-      if (fluid_coupled) guard.check(w.index, body.fluid_acceleration(fluid));
+      // The start-up window: the fluid's first traction comes at its end, and
+      // the fluid holds the body until then (window_fluid_wrench.hpp).
+      const Wrench fluid = fluid_coupled ? pfc::rigidbody::window_fluid_wrench(
+                                               body, received(*participant, needs, BodyTraction::name), guard, w.index)
+                                         : Wrench{};
+      const Wrench dem = received(*participant, needs, ContactForces::name).value_or(Wrench{});
       body.advance(w.length, w.substeps, fluid, dem);
       participant->heartbeat();
       if (sends) send(*participant, body.shape_state());
