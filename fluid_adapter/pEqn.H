@@ -53,7 +53,8 @@ auto givenFlux = [&](const label patchi)
 };
 // A distributor plate (pfcDistributorPressure) is not: its flux follows the face
 // pressure, in the pressure equation itself, from the flux without the pressure
-// and the conductance it is given here; its U (pressureInletVelocity) follows.
+// and the conductance it is given here (its U, the plate's mean inflow, is the
+// momentum equation's alone).
 auto fluxIsGiven = [&](const label patchi)
 {
     return !U.boundaryField()[patchi].coupled()
@@ -149,19 +150,6 @@ while (pimple.correctNonOrthogonal())
         );
         gradp.correctBoundaryConditions();
         U = HbyA + rAU*voidfraction*(g - gradp);
-        // A distributor plate's velocity is that of its new flux (interstitial).
-        // Set here, since pressureInletVelocity would take the flux of the last
-        // corrector: the conductance's ddt matrix above already updated U's
-        // conditions in this corrector.
-        forAll(p.boundaryField(), patchi)
-        {
-            if (isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
-            {
-                const fvPatch& patch = mesh.boundary()[patchi];
-                U.boundaryFieldRef()[patchi] ==
-                    patch.nf()*phi.boundaryField()[patchi]/(voidfraction.boundaryField()[patchi]*patch.magSf());
-            }
-        }
         U.correctBoundaryConditions();
         if (Uf.valid())
         {

@@ -18,8 +18,9 @@ without the pressure q* and conductance K_f (pEqn.H sets them through
 setFluxWithoutPressure), the face flux q* - K_f |S| d (p_f - p_c) equals the
 plate's -u_f |S|, which makes p_f a blend of the cell's pressure and a
 reference value (a mixed condition). The mean face pressure is the last
-solution's. U on the patch is pressureInletVelocity (the velocity of the
-flux); the solver refuses other pairings.
+solution's. U on the patch is a fixedValue of the mean inflow, which
+only the momentum equation takes in (docs/fluid-adapter.md says why); the
+solver refuses other pairings.
 \*---------------------------------------------------------------------------*/
 
 #ifndef pfcDistributorPressure_H

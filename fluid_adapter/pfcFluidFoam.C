@@ -31,7 +31,6 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "constrainPressure.H"
 #include "fixedFluxPressureFvPatchScalarField.H"
 #include "pfcDistributorPressure.H"
-#include "pressureInletVelocityFvPatchVectorField.H"
 #include "seriesFaceInterpolation.H"
 #include "fixedValueFvPatchFields.H"
 #include "zeroGradientFvPatchFields.H"
@@ -152,21 +151,28 @@ int main(int argc, char *argv[])
         pfc::fluid::BodyCoupling body(mesh, couplingProperties, rhoFluid.value());
         body.check_velocity_condition(U);
         // A distributor plate sets the flux through its faces from their pressure
-        // (pfcDistributorPressure.H); the velocity there must be the flux's.
+        // (pfcDistributorPressure.H); U there is the plate's mean inflow, which
+        // only the momentum equation takes in (docs/fluid-adapter.md says why).
         forAll(p.boundaryField(), patchi)
         {
             if (!isA<Foam::pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
             {
                 continue;
             }
-            refCast<const Foam::pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]).checkCoeffs();
-            if (!isA<Foam::pressureInletVelocityFvPatchVectorField>(U.boundaryField()[patchi]))
+            const auto& plate = refCast<const Foam::pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]);
+            plate.checkCoeffs();
+            const Foam::fvPatchVectorField& Ub = U.boundaryField()[patchi];
+            const Foam::fvPatch& patch = mesh.boundary()[patchi];
+            const double inflow = Foam::gSum(-(patch.Sf() & Ub))/Foam::gSum(patch.magSf());
+            if (Ub.type() != Foam::fixedValueFvPatchVectorField::typeName
+                || std::abs(inflow - plate.meanVelocity()) > 1e-9*plate.meanVelocity())
             {
                 throw pfc::UserError(fmt::format(
-                    "{}: patch '{}' has type {}, but p there is pfcDistributorPressure (a distributor plate, "
-                    "whose flux follows the face pressure); set 'type pressureInletVelocity;' on that patch",
-                    U.objectPath().c_str(), mesh.boundary()[patchi].name().c_str(),
-                    U.boundaryField()[patchi].type().c_str()));
+                    "{}: patch '{}' ({}) brings in {:g} m/s, but p there is pfcDistributorPressure with "
+                    "meanVelocity {:g} m/s; give U the plate's mean inflow there: 'type fixedValue; value uniform "
+                    "(...);' with {:g} m/s into the domain, normal to the patch",
+                    U.objectPath().c_str(), patch.name().c_str(), Ub.type().c_str(), inflow,
+                    plate.meanVelocity(), plate.meanVelocity()));
             }
         }
         // Particles (a DEM) by default; a body case couples none unless it says

@@ -30,7 +30,7 @@ TEST(DistributorSplit, PlateSharesTheFlowAsItsLawAndPoiseuilleSay) {
 
 TEST(DistributorSplit, PlateWithoutPressureDropIsRefused) {
   const fs::path dir = copy_case("distributor_split", "nodrop");
-  edit(dir / "fluid/0/p", R"(pressureDrop 0\.36;)", "pressureDrop 0;");
+  edit(dir / "fluid/0/p", R"(pressureDrop 1\.2;)", "pressureDrop 0;");
   const PfcRun run = run_pfc(dir / "case.yaml");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.output.find("0/p: patch 'inlet' (type pfcDistributorPressure): pressureDrop 0 m2/s2 must be positive"),
@@ -38,13 +38,15 @@ TEST(DistributorSplit, PlateWithoutPressureDropIsRefused) {
       << run.output;
 }
 
-TEST(DistributorSplit, PlateWithAFixedVelocityIsRefused) {
-  const fs::path dir = copy_case("distributor_split", "fixedu");
-  edit(dir / "fluid/0/U", R"(inlet     \{ type pressureInletVelocity;)", "inlet     { type fixedValue;");
+// U on the plate must be the fixed mean inflow (docs/fluid-adapter.md says why).
+TEST(DistributorSplit, PlateWhoseVelocityIsNotItsMeanInflowIsRefused) {
+  const fs::path dir = copy_case("distributor_split", "zerograd");
+  edit(dir / "fluid/0/U", R"(inlet     \{ type fixedValue; value uniform \(0 0\.01 0\); \})", "inlet     { type zeroGradient; }");
   const PfcRun run = run_pfc(dir / "case.yaml");
   EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("0/U: patch 'inlet' has type fixedValue, but p there is pfcDistributorPressure"),
+  EXPECT_NE(run.output.find("0/U: patch 'inlet' (zeroGradient) brings in"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("but p there is pfcDistributorPressure with meanVelocity 0.01 m/s; give U the plate's "
+                            "mean inflow there"),
             std::string::npos)
       << run.output;
-  EXPECT_NE(run.output.find("set 'type pressureInletVelocity;'"), std::string::npos) << run.output;
 }
