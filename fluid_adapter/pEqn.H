@@ -61,15 +61,11 @@ auto fluxIsGiven = [&](const label patchi)
         && !isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi])
         && (U.boundaryField()[patchi].fixesValue() || isA<fixedFluxPressureFvPatchScalarField>(p.boundaryField()[patchi]));
 };
-forAll(p.boundaryField(), patchi)
+pfcDistributorPressureFvPatchScalarField* plate = distributorPlate(p);
+if (plate)
 {
-    if (isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
-    {
-        refCast<pfcDistributorPressureFvPatchScalarField>(p.boundaryFieldRef()[patchi]).setFluxWithoutPressure
-        (
-            qHbyA.boundaryField()[patchi], Kf.boundaryField()[patchi]
-        );
-    }
+    const label platei = plate->patch().index();
+    plate->setFluxWithoutPressure(qHbyA.boundaryField()[platei], Kf.boundaryField()[platei]);
 }
 forAll(U.boundaryField(), patchi)
 {
@@ -137,7 +133,35 @@ while (pimple.correctNonOrthogonal())
 
     if (pimple.finalNonOrthogonalIter())
     {
-        phi = qHbyA - pEqn.flux();                           // superficial
+        surfaceScalarField pressureFlux(pEqn.flux());
+        // A distributor plate's plenum pressure P: p and the fluxes are affine in
+        // it (the plate's reference values), so a second solution with P raised
+        // by pressureDrop gives the combination that passes meanVelocity exactly
+        // (pfcDistributorPressure.H).
+        if (plate)
+        {
+            const scalar plenum1 = plate->plenumUsed();
+            const scalar inflow1 = plate->meanInflow();
+            const volScalarField p1("p1", p);
+            plate->usePlenum(plenum1 + plate->pressureDrop());
+            fvScalarMatrix pEqn2
+            (
+                fvm::laplacian(Kf, p)
+             ==
+                continuitySource
+            );
+            pEqn2.setReference(pRefCell, pRefValue);
+            pfc::fluid::checkLinearSolve(pEqn2.solve(), w.index, runTime.value());
+            const scalar inflow2 = plate->meanInflow();
+            PFC_ASSERT(inflow2 - inflow1 > SMALL*plate->meanVelocity(),
+                       "a higher plenum pressure must pass more gas: inflow {} m/s at plenum {}, {} m/s at {}",
+                       inflow1, plenum1, inflow2, plenum1 + plate->pressureDrop());
+            const scalar lambda = (plate->meanVelocity() - inflow1)/(inflow2 - inflow1);
+            pressureFlux += lambda*(pEqn2.flux() - pressureFlux);
+            p == p1 + lambda*(p - p1);
+            plate->usePlenum(plenum1 + lambda*plate->pressureDrop());
+        }
+        phi = qHbyA - pressureFlux;                          // superficial
         phiI = phi/voidfractionf;                            // interstitial
         p.relax();
         // The cell pressure gradient from the one pressure per face, linear or in

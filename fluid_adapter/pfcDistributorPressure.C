@@ -88,7 +88,9 @@ Foam::pfcDistributorPressureFvPatchScalarField::pfcDistributorPressureFvPatchSca
     pressureDrop_(ptf.pressureDrop_),
     fluxWithoutPressure_(ptf.fluxWithoutPressure_),
     conductance_(ptf.conductance_),
-    fluxSet_(ptf.fluxSet_)
+    fluxSet_(ptf.fluxSet_),
+    plenumUsed_(ptf.plenumUsed_),
+    plenumGiven_(ptf.plenumGiven_)
 {}
 
 Foam::pfcDistributorPressureFvPatchScalarField::pfcDistributorPressureFvPatchScalarField
@@ -102,7 +104,9 @@ Foam::pfcDistributorPressureFvPatchScalarField::pfcDistributorPressureFvPatchSca
     pressureDrop_(ptf.pressureDrop_),
     fluxWithoutPressure_(ptf.fluxWithoutPressure_),
     conductance_(ptf.conductance_),
-    fluxSet_(ptf.fluxSet_)
+    fluxSet_(ptf.fluxSet_),
+    plenumUsed_(ptf.plenumUsed_),
+    plenumGiven_(ptf.plenumGiven_)
 {}
 
 void Foam::pfcDistributorPressureFvPatchScalarField::setFluxWithoutPressure
@@ -122,6 +126,44 @@ Foam::scalar Foam::pfcDistributorPressureFvPatchScalarField::plenumPressure() co
     return gSum(magSf*(*this))/gSum(magSf) + pressureDrop_;
 }
 
+void Foam::pfcDistributorPressureFvPatchScalarField::usePlenum(const scalar plenum)
+{
+    plenumUsed_ = plenum;
+    plenumGiven_ = true;
+}
+
+Foam::scalar Foam::pfcDistributorPressureFvPatchScalarField::meanInflow() const
+{
+    const scalarField& magSf = patch().magSf();
+    const scalar R = pressureDrop_/meanVelocity_;
+    return gSum(magSf*(plenumUsed_ - *this))/(R*gSum(magSf));
+}
+
+Foam::scalar Foam::pfcDistributorPressureFvPatchScalarField::meanInflowError() const
+{
+    return fluxSet_ && pressureDrop_ > 0 && meanVelocity_ > 0 ? mag(meanInflow()/meanVelocity_ - 1) : 0;
+}
+
+Foam::pfcDistributorPressureFvPatchScalarField* Foam::distributorPlate(volScalarField& p)
+{
+    pfcDistributorPressureFvPatchScalarField* plate = nullptr;
+    forAll(p.boundaryField(), patchi)
+    {
+        if (isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
+        {
+            if (plate)
+            {
+                throw pfc::UserError(fmt::format(
+                    "{}: patches '{}' and '{}' are both pfcDistributorPressure; one distributor plate per mesh "
+                    "(each plate's plenum pressure is solved with the pressure): join them in one patch",
+                    p.objectPath().c_str(), plate->patch().name().c_str(), p.mesh().boundary()[patchi].name().c_str()));
+            }
+            plate = &refCast<pfcDistributorPressureFvPatchScalarField>(p.boundaryFieldRef()[patchi]);
+        }
+    }
+    return plate;
+}
+
 void Foam::pfcDistributorPressureFvPatchScalarField::updateCoeffs()
 {
     if (updated())
@@ -139,7 +181,12 @@ void Foam::pfcDistributorPressureFvPatchScalarField::updateCoeffs()
         const scalarField a(conductance_*magSf*patch().deltaCoeffs());
         const scalarField b(magSf/R);
         valueFraction() = b/(a + b);
-        refValue() = plenumPressure() + R*fluxWithoutPressure_/magSf;
+        if (!plenumGiven_)
+        {
+            plenumUsed_ = plenumPressure();
+        }
+        plenumGiven_ = false;
+        refValue() = plenumUsed_ + R*fluxWithoutPressure_/magSf;
         refGrad() = Zero;
     }
     mixedFvPatchScalarField::updateCoeffs();

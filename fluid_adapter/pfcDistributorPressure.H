@@ -17,8 +17,9 @@ The law is taken implicitly in the pressure equation: with the face's flux
 without the pressure q* and conductance K_f (pEqn.H sets them through
 setFluxWithoutPressure), the face flux q* - K_f |S| d (p_f - p_c) equals the
 plate's -u_f |S|, which makes p_f a blend of the cell's pressure and a
-reference value (a mixed condition). The mean face pressure is the last
-solution's. U on the patch is a fixedValue of the mean inflow, which
+reference value (a mixed condition). The plenum pressure is exact too: p is
+affine in it, so pEqn.H solves for two plenum pressures and combines them
+(usePlenum, meanInflow). U on the patch is a fixedValue of the mean inflow, which
 only the momentum equation takes in (docs/fluid-adapter.md says why); the
 solver refuses other pairings.
 \*---------------------------------------------------------------------------*/
@@ -27,6 +28,7 @@ solver refuses other pairings.
 #define pfcDistributorPressure_H
 
 #include "mixedFvPatchFields.H"
+#include "volFields.H"
 
 namespace Foam
 {
@@ -40,6 +42,8 @@ class pfcDistributorPressureFvPatchScalarField
     scalarField fluxWithoutPressure_;   // q* on the patch faces, outward [m3/s]
     scalarField conductance_;           // K_f on the patch faces [s]
     bool fluxSet_ = false;
+    scalar plenumUsed_ = 0;             // the plenum pressure of the last coefficients
+    bool plenumGiven_ = false;          // the next coefficients take plenumUsed_
 
 public:
     TypeName("pfcDistributorPressure");
@@ -83,12 +87,33 @@ public:
     //  pressure solve (pEqn.H).
     void setFluxWithoutPressure(const scalarField& flux, const scalarField& conductance);
 
-    //- The plenum's kinematic pressure: the mean face pressure plus pressureDrop.
+    //- The plenum's kinematic pressure from the face pressures: their mean plus
+    //  pressureDrop (what the coefficients take unless usePlenum gave one).
     scalar plenumPressure() const;
+
+    //- The plenum pressure of the current coefficients.
+    scalar plenumUsed() const { return plenumUsed_; }
+
+    //- The next coefficients take this plenum pressure, and the inflow below
+    //  is measured against it from now on: pEqn.H solves p for two of them and
+    //  combines the two solutions to the one that passes meanVelocity (p is
+    //  affine in the plenum pressure).
+    void usePlenum(scalar plenum);
+
+    //- The mean superficial inflow through the patch [m/s] of the current face
+    //  pressures under plenumUsed().
+    scalar meanInflow() const;
+
+    //- |meanInflow()/meanVelocity - 1|; 0 before the first pressure solution.
+    scalar meanInflowError() const;
 
     virtual void updateCoeffs();
     virtual void write(Ostream&) const;
 };
+
+//- The one pfcDistributorPressure patch of p, or nullptr without one (more
+//  than one is a user error at start-up: their plenum pressures would couple).
+pfcDistributorPressureFvPatchScalarField* distributorPlate(volScalarField& p);
 
 } // End namespace Foam
 

@@ -42,6 +42,7 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "linearSolveCheck.H"
 #include "particleCoupling.H"
 #include "pfc/client/participant.hpp"
+#include "pfc/core/assert.hpp"
 #include "pfc/core/exit_codes.hpp"
 #include "pfc/core/user_error.hpp"
 #include "pfc/protocol/fields.hpp"
@@ -153,26 +154,21 @@ int main(int argc, char *argv[])
         // A distributor plate sets the flux through its faces from their pressure
         // (pfcDistributorPressure.H); U there is the plate's mean inflow, which
         // only the momentum equation takes in (docs/fluid-adapter.md says why).
-        forAll(p.boundaryField(), patchi)
+        if (const auto* plate = Foam::distributorPlate(p))
         {
-            if (!isA<Foam::pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]))
-            {
-                continue;
-            }
-            const auto& plate = refCast<const Foam::pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi]);
-            plate.checkCoeffs();
-            const Foam::fvPatchVectorField& Ub = U.boundaryField()[patchi];
-            const Foam::fvPatch& patch = mesh.boundary()[patchi];
+            plate->checkCoeffs();
+            const Foam::fvPatchVectorField& Ub = U.boundaryField()[plate->patch().index()];
+            const Foam::fvPatch& patch = plate->patch();
             const double inflow = Foam::gSum(-(patch.Sf() & Ub))/Foam::gSum(patch.magSf());
             if (Ub.type() != Foam::fixedValueFvPatchVectorField::typeName
-                || std::abs(inflow - plate.meanVelocity()) > 1e-9*plate.meanVelocity())
+                || std::abs(inflow - plate->meanVelocity()) > 1e-9*plate->meanVelocity())
             {
                 throw pfc::UserError(fmt::format(
                     "{}: patch '{}' ({}) brings in {:g} m/s, but p there is pfcDistributorPressure with "
                     "meanVelocity {:g} m/s; give U the plate's mean inflow there: 'type fixedValue; value uniform "
                     "(...);' with {:g} m/s into the domain, normal to the patch",
                     U.objectPath().c_str(), patch.name().c_str(), Ub.type().c_str(), inflow,
-                    plate.meanVelocity(), plate.meanVelocity()));
+                    plate->meanVelocity(), plate->meanVelocity()));
             }
         }
         // Particles (a DEM) by default; a body case couples none unless it says
@@ -227,6 +223,13 @@ int main(int argc, char *argv[])
         // sum over cells of |ddt(eps) + div(phi relative to the mesh)| V / total V, times dt
         // (OpenFOAM's continuityErrs): largest over the window's steps.
         scalar continuityError = 0;
+        // A distributor plate's mean inflow is meanVelocity to the pressure
+        // solutions' tolerance (pEqn.H): the largest error over the run, and a
+        // warning once it passes a tenth of a percent.
+        const bool withPlate = Foam::distributorPlate(p) != nullptr;
+        constexpr double kPlateInflowTolerance = 1e-3;
+        scalar plateInflowError = 0;
+        std::string plateWarning;
 
         // Where each window's wall time goes (monitors.csv, WindowTimings):
         // steady_clock readings around OpenFOAM, our coupling models and the
@@ -307,6 +310,7 @@ int main(int argc, char *argv[])
                         #include "pEqn.H"
                     }
                 }
+                if (withPlate) plateInflowError = max(plateInflowError, Foam::distributorPlate(p)->meanInflowError());
                 {
                     // phi is relative to the mesh motion here (pEqn.H).
                     const volScalarField contErr(fvc::ddt(voidfraction) + fvc::div(phi));
@@ -345,8 +349,23 @@ int main(int argc, char *argv[])
             // Explicit drag beyond its stability limit stops here, before these forces are sent.
             const std::string dragWarning = dragLimit.check(ps, coupling.ksl(), w.index, w.time);
             if (!dragWarning.empty()) Warning<< dragWarning.c_str() << endl;
+            if (withPlate && plateWarning.empty() && plateInflowError > kPlateInflowTolerance)
+            {
+                plateWarning = fmt::format(
+                    "the distributor plate's mean inflow missed meanVelocity by {:.3g}% by sync point {} (t = {:.9g} "
+                    "s): its plenum pressure is solved with p and is as exact as p's solutions; tighten p's "
+                    "tolerance in {}", 100*plateInflowError, w.index, w.time,
+                    (runTime.path()/runTime.system()/"fvSolution").c_str());
+                Warning<< "participant '" << participant->name().c_str() << "': " << plateWarning.c_str() << endl;
+            }
             pfc::protocol::EndReport endReport;
             dragLimit.add_to(endReport);
+            if (withPlate)
+            {
+                endReport.counters.emplace_back("largest mean-inflow error of the distributor plate (relative)",
+                                                plateInflowError);
+                if (!plateWarning.empty()) endReport.notes.push_back(plateWarning);
+            }
             participant->set_end_report(std::move(endReport));
             double drop = 0;
             if (dropPatches.size() == 2)

@@ -5,7 +5,7 @@ pfc_case: 1
 name: distributor_split
 time:
   window: 0.05                 # 10 fluid steps [s]
-  end: 1.0
+  end: 0.3
 transport:
   type: zmq
   timeout: 60

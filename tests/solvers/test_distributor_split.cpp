@@ -41,12 +41,29 @@ TEST(DistributorSplit, PlateWithoutPressureDropIsRefused) {
 // U on the plate must be the fixed mean inflow (docs/fluid-adapter.md says why).
 TEST(DistributorSplit, PlateWhoseVelocityIsNotItsMeanInflowIsRefused) {
   const fs::path dir = copy_case("distributor_split", "zerograd");
-  edit(dir / "fluid/0/U", R"(inlet     \{ type fixedValue; value uniform \(0 0\.01 0\); \})", "inlet     { type zeroGradient; }");
+  edit(dir / "fluid/0/U", R"(inlet     \{ type fixedValue; value uniform \(0 0\.01 0\); \})",
+       "inlet     { type zeroGradient; }");
   const PfcRun run = run_pfc(dir / "case.yaml");
   EXPECT_NE(run.exit_code, 0);
   EXPECT_NE(run.output.find("0/U: patch 'inlet' (zeroGradient) brings in"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("but p there is pfcDistributorPressure with meanVelocity 0.01 m/s; give U the plate's "
                             "mean inflow there"),
+            std::string::npos)
+      << run.output;
+}
+
+// Each plate's plenum pressure is solved with p (pEqn.H); two plates would
+// couple theirs, so the inlet split in two plate patches is refused.
+TEST(DistributorSplit, TwoPlatesAreRefused) {
+  const fs::path dir = copy_case("distributor_split", "twoplates");
+  edit(dir / "fluid/system/blockMeshDict", R"(inlet     \{ type patch; faces \(\(0 1 5 4\) \(8 9 13 12\)\); \})",
+       "inletA { type patch; faces ((0 1 5 4)); }\n    inletB { type patch; faces ((8 9 13 12)); }");
+  edit(dir / "fluid/0/U", R"(inlet     \{)", "\"inlet.*\" {");
+  edit(dir / "fluid/0/p", R"(inlet     \{)", "\"inlet.*\" {");
+  const PfcRun run = run_pfc(dir / "case.yaml");
+  EXPECT_NE(run.exit_code, 0);
+  EXPECT_NE(run.output.find("patches 'inletA' and 'inletB' are both pfcDistributorPressure; one distributor plate "
+                            "per mesh"),
             std::string::npos)
       << run.output;
 }

@@ -15,7 +15,7 @@ namespace pfc::rigidbody {
 // impulsive start (the fluid's history force remembers it for the rest of the
 // run). The guard checks the acceleration it gives (a user error naming
 // `window` when the added-mass instability sets in).
-Wrench window_fluid_wrench(const BodySimulation& body, const std::optional<Wrench>& received,
-                           InstabilityGuard& guard, std::uint64_t window);
+Wrench window_fluid_wrench(const BodySimulation& body, const std::optional<Wrench>& received, InstabilityGuard& guard,
+                           std::uint64_t window);
 
 }  // namespace pfc::rigidbody
