@@ -83,14 +83,7 @@ Foam::pfcDistributorPressureFvPatchScalarField::pfcDistributorPressureFvPatchSca
     const pfcDistributorPressureFvPatchScalarField& ptf
 )
 :
-    mixedFvPatchScalarField(ptf),
-    meanVelocity_(ptf.meanVelocity_),
-    pressureDrop_(ptf.pressureDrop_),
-    fluxWithoutPressure_(ptf.fluxWithoutPressure_),
-    conductance_(ptf.conductance_),
-    fluxSet_(ptf.fluxSet_),
-    plenumUsed_(ptf.plenumUsed_),
-    plenumGiven_(ptf.plenumGiven_)
+    pfcDistributorPressureFvPatchScalarField(ptf, ptf.internalField())
 {}
 
 Foam::pfcDistributorPressureFvPatchScalarField::pfcDistributorPressureFvPatchScalarField

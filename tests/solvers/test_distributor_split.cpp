@@ -28,42 +28,44 @@ TEST(DistributorSplit, PlateSharesTheFlowAsItsLawAndPoiseuilleSay) {
   keep_if_failed(dir, HasFailure(), "distributor_split");
 }
 
-TEST(DistributorSplit, PlateWithoutPressureDropIsRefused) {
-  const fs::path dir = copy_case("distributor_split", "nodrop");
-  edit(dir / "fluid/0/p", R"(pressureDrop 1\.2;)", "pressureDrop 0;");
+// The case with its edits (file, pattern, replacement) stops before its first
+// window with every one of `messages` in its output.
+struct Edit {
+  const char* file;
+  const char* pattern;
+  const char* replacement;
+};
+void expect_refused(const std::string& tag, std::initializer_list<Edit> edits,
+                    std::initializer_list<const char*> messages) {
+  const fs::path dir = copy_case("distributor_split", tag);
+  for (const Edit& e : edits) edit(dir / e.file, e.pattern, e.replacement);
   const PfcRun run = run_pfc(dir / "case.yaml");
   EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("0/p: patch 'inlet' (type pfcDistributorPressure): pressureDrop 0 m2/s2 must be positive"),
-            std::string::npos)
-      << run.output;
+  for (const char* m : messages) EXPECT_NE(run.output.find(m), std::string::npos) << m << "\n" << run.output;
+}
+
+TEST(DistributorSplit, PlateWithoutPressureDropIsRefused) {
+  expect_refused("nodrop", {{"fluid/0/p", R"(pressureDrop 1\.2;)", "pressureDrop 0;"}},
+                 {"0/p: patch 'inlet' (type pfcDistributorPressure): pressureDrop 0 m2/s2 must be positive"});
 }
 
 // U on the plate must be the fixed mean inflow (docs/fluid-adapter.md says why).
 TEST(DistributorSplit, PlateWhoseVelocityIsNotItsMeanInflowIsRefused) {
-  const fs::path dir = copy_case("distributor_split", "zerograd");
-  edit(dir / "fluid/0/U", R"(inlet     \{ type fixedValue; value uniform \(0 0\.01 0\); \})",
-       "inlet     { type zeroGradient; }");
-  const PfcRun run = run_pfc(dir / "case.yaml");
-  EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("0/U: patch 'inlet' (zeroGradient) brings in"), std::string::npos) << run.output;
-  EXPECT_NE(run.output.find("but p there is pfcDistributorPressure with meanVelocity 0.01 m/s; give U the plate's "
-                            "mean inflow there"),
-            std::string::npos)
-      << run.output;
+  expect_refused("zerograd",
+                 {{"fluid/0/U", R"(inlet     \{ type fixedValue; value uniform \(0 0\.01 0\); \})",
+                   "inlet     { type zeroGradient; }"}},
+                 {"0/U: patch 'inlet' (zeroGradient) brings in",
+                  "but p there is pfcDistributorPressure with meanVelocity 0.01 m/s; give U the plate's mean inflow "
+                  "there"});
 }
 
 // Each plate's plenum pressure is solved with p (pEqn.H); two plates would
 // couple theirs, so the inlet split in two plate patches is refused.
 TEST(DistributorSplit, TwoPlatesAreRefused) {
-  const fs::path dir = copy_case("distributor_split", "twoplates");
-  edit(dir / "fluid/system/blockMeshDict", R"(inlet     \{ type patch; faces \(\(0 1 5 4\) \(8 9 13 12\)\); \})",
-       "inletA { type patch; faces ((0 1 5 4)); }\n    inletB { type patch; faces ((8 9 13 12)); }");
-  edit(dir / "fluid/0/U", R"(inlet     \{)", "\"inlet.*\" {");
-  edit(dir / "fluid/0/p", R"(inlet     \{)", "\"inlet.*\" {");
-  const PfcRun run = run_pfc(dir / "case.yaml");
-  EXPECT_NE(run.exit_code, 0);
-  EXPECT_NE(run.output.find("patches 'inletA' and 'inletB' are both pfcDistributorPressure; one distributor plate "
-                            "per mesh"),
-            std::string::npos)
-      << run.output;
+  expect_refused("twoplates",
+                 {{"fluid/system/blockMeshDict", R"(inlet     \{ type patch; faces \(\(0 1 5 4\) \(8 9 13 12\)\); \})",
+                   "inletA { type patch; faces ((0 1 5 4)); }\n    inletB { type patch; faces ((8 9 13 12)); }"},
+                  {"fluid/0/U", R"(inlet     \{)", "\"inlet.*\" {"},
+                  {"fluid/0/p", R"(inlet     \{)", "\"inlet.*\" {"}},
+                 {"patches 'inletA' and 'inletB' are both pfcDistributorPressure; one distributor plate per mesh"});
 }
