@@ -61,8 +61,7 @@ auto fluxIsGiven = [&](const label patchi)
         && !isA<pfcDistributorPressureFvPatchScalarField>(p.boundaryField()[patchi])
         && (U.boundaryField()[patchi].fixesValue() || isA<fixedFluxPressureFvPatchScalarField>(p.boundaryField()[patchi]));
 };
-pfcDistributorPressureFvPatchScalarField* plate = distributorPlate(p);
-if (plate)
+if (plate)   // pfcFluidFoam.C: the one distributor plate, or none
 {
     const label platei = plate->patch().index();
     plate->setFluxWithoutPressure(qHbyA.boundaryField()[platei], Kf.boundaryField()[platei]);

@@ -128,13 +128,12 @@ void Foam::pfcDistributorPressureFvPatchScalarField::usePlenum(const scalar plen
 Foam::scalar Foam::pfcDistributorPressureFvPatchScalarField::meanInflow() const
 {
     const scalarField& magSf = patch().magSf();
-    const scalar R = pressureDrop_/meanVelocity_;
-    return gSum(magSf*(plenumUsed_ - *this))/(R*gSum(magSf));
+    return gSum(magSf*(plenumUsed_ - *this))/(resistance()*gSum(magSf));
 }
 
 Foam::scalar Foam::pfcDistributorPressureFvPatchScalarField::meanInflowError() const
 {
-    return fluxSet_ && pressureDrop_ > 0 && meanVelocity_ > 0 ? mag(meanInflow()/meanVelocity_ - 1) : 0;
+    return fluxSet_ ? mag(meanInflow()/meanVelocity_ - 1) : 0;
 }
 
 Foam::pfcDistributorPressureFvPatchScalarField* Foam::distributorPlate(volScalarField& p)
@@ -163,13 +162,15 @@ void Foam::pfcDistributorPressureFvPatchScalarField::updateCoeffs()
     {
         return;
     }
-    if (fluxSet_ && pressureDrop_ > 0 && meanVelocity_ > 0)
+    // The faces' fluxes come from pEqn.H, after pfcFluidFoam has checked the
+    // coefficients (checkCoeffs): until then, zero gradient.
+    if (fluxSet_)
     {
         // Face flux (outward) q* - a (p_f - p_c) = -u_f |S| with
-        // u_f = U0 + (p_plenum - p_f)/R: p_f = f refValue + (1 - f) p_c with
+        // u_f = (p_plenum - p_f)/R: p_f = f refValue + (1 - f) p_c with
         // f = b/(a + b), a = K_f |S| deltaCoeff, b = |S|/R, and
-        // refValue = p_plenum - R U0 + R (q*/|S| + U0) = p_plenum + R q*/|S|.
-        const scalar R = pressureDrop_/meanVelocity_;
+        // refValue = p_plenum + R q*/|S|.
+        const scalar R = resistance();
         const scalarField& magSf = patch().magSf();
         const scalarField a(conductance_*magSf*patch().deltaCoeffs());
         const scalarField b(magSf/R);

@@ -45,6 +45,13 @@ class pfcDistributorPressureFvPatchScalarField
     scalar plenumUsed_ = 0;             // the plenum pressure of the last coefficients
     bool plenumGiven_ = false;          // the next coefficients take plenumUsed_
 
+    //- R = pressureDrop/meanVelocity [m/s]: the plate's kinematic pressure drop per velocity.
+    scalar resistance() const { return pressureDrop_/meanVelocity_; }
+
+    //- The plenum's kinematic pressure from the face pressures: their mean plus
+    //  pressureDrop (what the coefficients take unless usePlenum gave one).
+    scalar plenumPressure() const;
+
 public:
     TypeName("pfcDistributorPressure");
 
@@ -86,10 +93,6 @@ public:
     //- The faces' flux without the pressure and their conductance, before each
     //  pressure solve (pEqn.H).
     void setFluxWithoutPressure(const scalarField& flux, const scalarField& conductance);
-
-    //- The plenum's kinematic pressure from the face pressures: their mean plus
-    //  pressureDrop (what the coefficients take unless usePlenum gave one).
-    scalar plenumPressure() const;
 
     //- The plenum pressure of the current coefficients.
     scalar plenumUsed() const { return plenumUsed_; }

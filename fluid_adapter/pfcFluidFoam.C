@@ -154,7 +154,9 @@ int main(int argc, char *argv[])
         // A distributor plate sets the flux through its faces from their pressure
         // (pfcDistributorPressure.H); U there is the plate's mean inflow, which
         // only the momentum equation takes in (docs/fluid-adapter.md says why).
-        if (const auto* plate = Foam::distributorPlate(p))
+        // The plate (one at most), kept for the run: pEqn.H hands it the fluxes.
+        Foam::pfcDistributorPressureFvPatchScalarField* const plate = Foam::distributorPlate(p);
+        if (plate)
         {
             plate->checkCoeffs();
             const Foam::fvPatchVectorField& Ub = U.boundaryField()[plate->patch().index()];
@@ -226,7 +228,6 @@ int main(int argc, char *argv[])
         // A distributor plate's mean inflow is meanVelocity to the pressure
         // solutions' tolerance (pEqn.H): the largest error over the run, and a
         // warning once it passes a tenth of a percent.
-        const bool withPlate = Foam::distributorPlate(p) != nullptr;
         constexpr double kPlateInflowTolerance = 1e-3;
         scalar plateInflowError = 0;
         std::string plateWarning;
@@ -310,7 +311,7 @@ int main(int argc, char *argv[])
                         #include "pEqn.H"
                     }
                 }
-                if (withPlate) plateInflowError = max(plateInflowError, Foam::distributorPlate(p)->meanInflowError());
+                if (plate) plateInflowError = max(plateInflowError, plate->meanInflowError());
                 {
                     // phi is relative to the mesh motion here (pEqn.H).
                     const volScalarField contErr(fvc::ddt(voidfraction) + fvc::div(phi));
@@ -349,7 +350,7 @@ int main(int argc, char *argv[])
             // Explicit drag beyond its stability limit stops here, before these forces are sent.
             const std::string dragWarning = dragLimit.check(ps, coupling.ksl(), w.index, w.time);
             if (!dragWarning.empty()) Warning<< dragWarning.c_str() << endl;
-            if (withPlate && plateWarning.empty() && plateInflowError > kPlateInflowTolerance)
+            if (plate && plateWarning.empty() && plateInflowError > kPlateInflowTolerance)
             {
                 plateWarning = fmt::format(
                     "the distributor plate's mean inflow missed meanVelocity by {:.3g}% by sync point {} (t = {:.9g} "
@@ -360,7 +361,7 @@ int main(int argc, char *argv[])
             }
             pfc::protocol::EndReport endReport;
             dragLimit.add_to(endReport);
-            if (withPlate)
+            if (plate)
             {
                 endReport.counters.emplace_back("largest mean-inflow error of the distributor plate (relative)",
                                                 plateInflowError);
