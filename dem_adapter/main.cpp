@@ -351,9 +351,13 @@ class DemAdapter {
       std::printf("pfc-liggghts '%s': body mesh %s: largest offset from the body's pose at a window's end %.3g m\n",
                   p_.name().c_str(), body_mesh_->context().fix.c_str(), body_->largest_offset());
     if (hosted_)
-      std::printf("pfc-liggghts '%s': the body advanced in %llu chunks of %d DEM steps, %llu wall contact steps\n",
+      std::printf("pfc-liggghts '%s': the body advanced in %llu chunks of %d DEM steps, %llu wall contact steps%s\n",
                   p_.name().c_str(), static_cast<unsigned long long>(hosted_->chunks()), hosted_->chunk_steps(),
-                  static_cast<unsigned long long>(hosted_->contact_steps()));
+                  static_cast<unsigned long long>(hosted_->contact_steps()),
+                  hosted_->release_time() > 0 ? fmt::format("; held at rest until t = {:g} s (constraint.release_time)",
+                                                            hosted_->release_time())
+                                                    .c_str()
+                                              : "");
   }
 
  private:

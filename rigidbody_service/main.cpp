@@ -150,9 +150,13 @@ int main(int argc, char** argv) {
     end_report.counters = {{"windows", static_cast<double>(windows)},
                            {"contact steps", static_cast<double>(body.contact_steps())}};
     participant->set_end_report(end_report);
-    std::printf("pfc-rigidbody '%s': %llu windows, %llu contact steps; trajectory %s\n", participant->name().c_str(),
+    const std::string held =
+        body.release_time() > 0
+            ? fmt::format("; held at rest until t = {:g} s (constraint.release_time)", body.release_time())
+            : "";
+    std::printf("pfc-rigidbody '%s': %llu windows, %llu contact steps%s; trajectory %s\n", participant->name().c_str(),
                 static_cast<unsigned long long>(windows), static_cast<unsigned long long>(body.contact_steps()),
-                config.trajectory.c_str());
+                held.c_str(), config.trajectory.c_str());
     return pfc::exit_code::kSuccess;
   } catch (const pfc::client::RunStopped& e) {
     std::fprintf(stderr, "pfc-rigidbody: %s\n", e.what());

@@ -169,15 +169,23 @@ void read_constraint(const Reader& in, const YAML::Node& node, BodyConfig& c) {
     in.fail(node["type"], "constraint.type",
             fmt::format("'{}' is not a constraint; choose free, fixed, planar, line or prescribed", type));
   c.constraint.type = *t;
+  if (const YAML::Node release = node["release_time"]) {
+    if (*t == ConstraintType::fixed || *t == ConstraintType::prescribed)
+      in.fail(release, "constraint.release_time",
+              fmt::format("a {} body is never released: release_time is for free, planar and line bodies; remove "
+                          "it, or change constraint.type",
+                          type));
+    c.constraint.release_time = in.at_least_zero(release, "constraint.release_time");
+  }
   switch (*t) {
-    case ConstraintType::free:
+    case ConstraintType::free: in.only(node, "constraint", {"type", "release_time"}); break;
     case ConstraintType::fixed: in.only(node, "constraint", {"type"}); break;
     case ConstraintType::planar:
-      in.only(node, "constraint", {"type", "normal"});
+      in.only(node, "constraint", {"type", "normal", "release_time"});
       c.constraint.normal = in.unit(node["normal"], "constraint.normal");
       break;
     case ConstraintType::line:
-      in.only(node, "constraint", {"type", "direction"});
+      in.only(node, "constraint", {"type", "direction", "release_time"});
       c.constraint.direction = in.unit(node["direction"], "constraint.direction");
       break;
     case ConstraintType::prescribed: {
@@ -340,6 +348,11 @@ BodyConfig load_body_config(const std::string& path) {
                         "it allows (free: any; fixed: none; planar: in the plane, spin about its normal; line: along "
                         "its direction, no spin)",
                         constraint_name(c.constraint.type)));
+  if (c.constraint.release_time > 0 && (s0.v.norm() > 0 || s0.w.norm() > 0))
+    in.fail(root["constraint"]["release_time"], "constraint.release_time",
+            fmt::format("the body is held at rest until t = {:g} s, so it cannot start with body.velocity or "
+                        "body.angular_velocity: remove them, or remove release_time",
+                        c.constraint.release_time));
   for (std::size_t i = 0; i < c.walls.size(); ++i) {
     const WallProximity p = proximity(c.contact_shape(), s0, c.walls[i]);
     if (p.gap < 0)

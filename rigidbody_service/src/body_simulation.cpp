@@ -48,9 +48,19 @@ void BodySimulation::step(double h) {
   // The wall's wrench at the step's start: velocity Verlet kicks with both
   // ends of the step, so the reported impulse is the trapezoid of the two.
   const Wrench wall_before = contacts_ ? contacts_->report().wall : Wrench{};
-  if (config_.constraint.type == ConstraintType::prescribed) {
-    state_ = config_.constraint.prescribed_state(t_ + h, q0_);
+  const Constraint& constraint = config_.constraint;
+  if (constraint.type == ConstraintType::prescribed) {
+    state_ = constraint.prescribed_state(t_ + h, q0_);
     wrench(state_, t_ + h, h);  // the contact and its report, for output
+  } else if (constraint.held(t_)) {
+    // Held: the pose stays; a step that crosses the release moves for the
+    // part after it, from rest, with the forces of then.
+    const double held = std::min(h, constraint.release_time - t_);
+    wrench(state_, t_ + held, held);  // the contact and its report, for output
+    if (held < h) {
+      integrator_.restart(state_, t_ + held, f);
+      integrator_.step(state_, t_ + held, h - held, f);
+    }
   } else {
     integrator_.step(state_, t_, h, f);
   }
@@ -154,6 +164,8 @@ TrajectoryRow BodySimulation::row() const {
 }
 
 Vector3d BodySimulation::fluid_acceleration(const Wrench& fluid) const {
+  // A held body does not move: nothing the fluid does to it can grow.
+  if (config_.constraint.held(t_)) return Vector3d::Zero();
   const Matrix3d p = config_.constraint.translation_projector();
   return p * (fluid.force / config_.mass.mass + config_.gravity);
 }

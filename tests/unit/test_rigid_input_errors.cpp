@@ -159,6 +159,19 @@ TEST(RigidInputErrors, OtherMistakes) {
             "not 1: give a unit quaternion");
 }
 
+TEST(RigidInputErrors, AReleaseTimeItCannotHonour) {
+  const std::string held = kSphere + kContact + "constraint: {type: fixed, release_time: 0.1}\n";
+  std::string msg = error_of(held);
+  expect_in(msg, "constraint.release_time: a fixed body is never released");
+  expect_in(msg, "release_time is for free, planar and line bodies");
+  expect_in(error_of(kSphere + kContact + "constraint: {release_time: -0.1}\n"),
+            "constraint.release_time: -0.1 must be zero or positive");
+  std::string moving = kSphere + kContact + "constraint: {type: free, release_time: 0.1}\n";
+  moving.replace(moving.find("0.2]}"), 5, "0.2], velocity: [0, 0, -1]}");
+  msg = error_of(moving);
+  expect_in(msg, "held at rest until t = 0.1 s, so it cannot start with body.velocity");
+}
+
 TEST(RigidPrescribedMotion, PositionsAndVelocitiesFollowTheExpressions) {
   const BodyConfig c = load_body_config(
       write("body: {shape: sphere, radius: 0.1, density: 1000}\n"

@@ -39,6 +39,7 @@ class BodySimulation {
   // change sign from window to window on their own.
   Vector3d fluid_acceleration(const Wrench& fluid) const;
   std::uint64_t contact_steps() const { return contact_steps_; }
+  double release_time() const { return config_.constraint.release_time; }  // 0: free from the start
   // The fluid's wrench for a window before the fluid's first traction arrives:
   // it holds the body (gravity balanced, no torque), as the fluid at rest does
   // at once; a window of free fall would be an impulsive start.

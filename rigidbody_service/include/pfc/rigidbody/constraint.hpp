@@ -8,6 +8,9 @@
 //               symmetry axis of a quarter domain)
 //   prescribed  position and rotation angle about `axis` are functions of t;
 //               velocities are their derivatives
+// A free, planar or line body may be held at its initial pose, at rest, until
+// `release_time`: the flow around it develops first (a tube released into a
+// bed that is already bubbling), then it moves under its constraint.
 #include <memory>
 #include <optional>
 #include <string>
@@ -34,6 +37,10 @@ struct Constraint {
   Vector3d normal = Vector3d::UnitZ();           // planar: unit
   Vector3d direction = Vector3d::UnitZ();        // line: unit
   std::shared_ptr<PrescribedMotion> prescribed;  // prescribed only
+  double release_time = 0;                       // [s]; free, planar, line
+
+  // Before release_time the body does not move, whatever the forces on it.
+  bool held(double t) const { return t < release_time; }
 
   // The projector onto the allowed translations (identity for free, zero for
   // fixed and prescribed: the integrator does not move a prescribed body).
