@@ -1,6 +1,6 @@
 # Bubbling bed with a free immersed tube, RELEASED into the bubbling bed: as case_long.yaml, but the tube is held
 # where it starts (body_released.yaml: constraint.release_time 0.5) while the gas fluidizes the bed and its start-up
-# slug passes, then it is free for 0.52 s, the span of the paper's Fig. 12 (2040 windows in all).
+# slug passes, then it is free for 1.02 s, twice the span of the paper's Fig. 12 (3040 windows in all).
 # Starts from the settled bed that a run of case.yaml wrote (dem/settled.restart).
 # Output: fluid_released/ (a copy of fluid/ made by the setup), dem/*_released*,
 # trajectory_released.csv. README.md.
@@ -8,7 +8,7 @@ pfc_case: 1
 name: immersed_tube_free_released
 time:
   window: 5.0e-4               # one fluid step, 100 DEM steps, 10 body steps [s]
-  end: 1.02
+  end: 1.52
 transport:
   type: zmq
   timeout: 60
