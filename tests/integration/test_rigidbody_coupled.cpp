@@ -4,7 +4,9 @@
 // traction computed in window k-1 (none in window 0), as protocols/fields.md
 // says, and moves under it exactly as a constant force and torque over the
 // window give; an acceleration above guard.max_acceleration stops the run
-// naming the sync point.
+// naming the sync point; a body held until constraint.release_time stays at
+// rest through the windows before it, whatever it receives, and the guard
+// waits for the release.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,12 +33,13 @@ std::string read_file(const fs::path& p) {
 constexpr double kWindow = 1e-3;
 constexpr int kWindows = 20;
 
-fs::path write_case(const std::string& tag, const std::string& guard) {
+// `extra`: more of the body's input (guard, gravity, constraint).
+fs::path write_case(const std::string& tag, const std::string& extra) {
   const fs::path dir = fs::temp_directory_path() / ("pfc-rigid-coupled-" + tag + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "body.yaml") << "body: {shape: sphere, radius: 0.1, mass: 1.0, position: [0, 0, 0]}\n"
-                                   << guard << "output: {trajectory: trajectory.csv}\n";
+                                   << extra << "output: {trajectory: trajectory.csv}\n";
   std::ofstream(dir / "case.yaml") << "pfc_case: 1\nname: rigid_coupled\n"
                                    << "time: {window: 1.0e-3, end: 2.0e-2}\n"
                                    << "transport: {type: zmq, timeout: 20, connect_timeout: 30}\n"
@@ -124,6 +127,49 @@ TEST(RigidbodyCoupled, AnAccelerationAboveTheGuardsBoundStopsTheRun) {
   EXPECT_NE(r.output.find("participant 'body'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("above guard.max_acceleration = 5.5 m/s2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("use a denser body"), std::string::npos) << r.output;
+  fs::remove_all(dir);
+}
+
+// Released at 10.5 ms, inside window 10 (one body step per window): the step
+// that crosses the release moves the body for its second half only.
+constexpr double kRelease = 10.5e-3;
+const std::string kHeld = "constraint: {type: free, release_time: 0.0105}\n";
+
+TEST(RigidbodyCoupled, AHeldBodyStaysAtRestUntilItsRelease) {
+  const fs::path dir = write_case("release", kHeld);
+  const Result r = pfc_run(dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string log = read_file(dir / "run/logs/body.log");  // pfc-rigidbody's own output
+  EXPECT_NE(log.find("held at rest until t = 0.0105 s (constraint.release_time)"), std::string::npos) << log;
+  std::vector<std::string> names;
+  const auto rows = rows_of(dir / "trajectory.csv", names);
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kWindows + 1));
+  std::vector<double> sent(6);
+  double vx = 0;
+  for (int k = 0; k < kWindows; ++k) {
+    const auto& row = rows[static_cast<std::size_t>(k + 1)];
+    const double start = k * kWindow, end = start + kWindow;
+    if (end <= kRelease) {
+      EXPECT_EQ(row[column(names, "x")], 0.0) << "window " << k;
+      EXPECT_EQ(row[column(names, "vx")], 0.0) << "window " << k;
+      EXPECT_EQ(row[column(names, "wz")], 0.0) << "window " << k;
+      continue;
+    }
+    pfc::dummy::fill("body_traction", static_cast<std::uint64_t>(k - 1), sent);
+    vx += (end - std::max(start, kRelease)) * sent[0] / 1.0;
+    EXPECT_NEAR(row[column(names, "vx")], vx, 1e-9 * (1 + vx)) << "window " << k;
+    EXPECT_GT(std::abs(row[column(names, "wz")]), 0.0) << "window " << k << ": free, the torque turns it";
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RigidbodyCoupled, TheGuardWaitsForTheRelease) {
+  // Tractions of 1 to 10 N on 1 kg reach the body while it is held (windows 0-10):
+  // above the bound, but nothing can grow. Window 11 is the first it moves in.
+  const fs::path dir = write_case("release-guard", kHeld + "guard: {max_acceleration: 5.5}\n");
+  const Result r = pfc_run(dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("sync point 11: the body's acceleration"), std::string::npos) << r.output;
   fs::remove_all(dir);
 }
 
