@@ -59,8 +59,7 @@ TEST(RigidRelease, HeldUntilTheReleaseThenFallsFromRest) {
       }
       const double since = t - release;
       worst = std::max({worst, std::abs(s.x.z() - (x0.z() - 0.5 * a_z * since * since)),
-                        std::abs(s.x.x() - (x0.x() + 0.5 * a_x * since * since)),
-                        std::abs(s.v.z() + a_z * since)});
+                        std::abs(s.x.x() - (x0.x() + 0.5 * a_x * since * since)), std::abs(s.v.z() + a_z * since)});
       if (since > 1e-9) {
         EXPECT_GT(s.w.norm(), 0.0) << "free: the torque turns it";
       }
