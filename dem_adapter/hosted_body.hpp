@@ -48,7 +48,7 @@ class HostedBody {
 
   std::uint64_t contact_steps() const { return body_.contact_steps(); }
   std::uint64_t chunks() const { return chunks_; }
-  double release_time() const { return body_.release_time(); }
+  std::string hold_note() const { return body_.hold_note(); }
 
  private:
   BodyCoupling& mesh_;

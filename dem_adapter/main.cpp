@@ -353,11 +353,7 @@ class DemAdapter {
     if (hosted_)
       std::printf("pfc-liggghts '%s': the body advanced in %llu chunks of %d DEM steps, %llu wall contact steps%s\n",
                   p_.name().c_str(), static_cast<unsigned long long>(hosted_->chunks()), hosted_->chunk_steps(),
-                  static_cast<unsigned long long>(hosted_->contact_steps()),
-                  hosted_->release_time() > 0 ? fmt::format("; held at rest until t = {:g} s (constraint.release_time)",
-                                                            hosted_->release_time())
-                                                    .c_str()
-                                              : "");
+                  static_cast<unsigned long long>(hosted_->contact_steps()), hosted_->hold_note().c_str());
   }
 
  private:

@@ -150,10 +150,7 @@ int main(int argc, char** argv) {
     end_report.counters = {{"windows", static_cast<double>(windows)},
                            {"contact steps", static_cast<double>(body.contact_steps())}};
     participant->set_end_report(end_report);
-    const std::string held =
-        body.release_time() > 0
-            ? fmt::format("; held at rest until t = {:g} s (constraint.release_time)", body.release_time())
-            : "";
+    const std::string held = body.hold_note();
     std::printf("pfc-rigidbody '%s': %llu windows, %llu contact steps%s; trajectory %s\n", participant->name().c_str(),
                 static_cast<unsigned long long>(windows), static_cast<unsigned long long>(body.contact_steps()),
                 held.c_str(), config.trajectory.c_str());

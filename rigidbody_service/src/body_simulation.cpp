@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/format.h>
+
 #include "pfc/core/assert.hpp"
 
 namespace pfc::rigidbody {
@@ -161,6 +163,11 @@ TrajectoryRow BodySimulation::row() const {
   r.overlap_max = overlap_max_;
   r.contact_time = contact_time_;
   return r;
+}
+
+std::string BodySimulation::hold_note() const {
+  const double release = config_.constraint.release_time;
+  return release > 0 ? fmt::format("; held at rest until t = {:g} s (constraint.release_time)", release) : "";
 }
 
 Vector3d BodySimulation::fluid_acceleration(const Wrench& fluid) const {

@@ -3,6 +3,7 @@
 // forces (fluid traction, DEM contact forces) and its own wall contacts and
 // lubrication, taking as many steps inside an interval as the contact needs.
 #include <cstdint>
+#include <string>
 
 #include "pfc/rigidbody/body_config.hpp"
 #include "pfc/rigidbody/rigid_integrator.hpp"
@@ -39,7 +40,9 @@ class BodySimulation {
   // change sign from window to window on their own.
   Vector3d fluid_acceleration(const Wrench& fluid) const;
   std::uint64_t contact_steps() const { return contact_steps_; }
-  double release_time() const { return config_.constraint.release_time; }  // 0: free from the start
+  // For a program's end line: "; held at rest until t = ... s (...)" for a body
+  // with a release time, empty for one free from the start.
+  std::string hold_note() const;
   // The fluid's wrench for a window before the fluid's first traction arrives:
   // it holds the body (gravity balanced, no torque), as the fluid at rest does
   // at once; a window of free fall would be an impulsive start.
