@@ -17,7 +17,8 @@
 //  - free tube without particles: pfc-rigidbody + pfcFluidFoam, the mesh moving with
 //    the tube (about 30 s): the tube falls through the air as in vacuum within 3%,
 //    the mesh follows it to round-off and freezes only near the distributor, the tube
-//    bounces, its momentum balances per window.
+//    bounces, its momentum balances per window; thrown sideways (about 35 s), it
+//    bounces off both side walls and the distributor.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,7 +118,29 @@ TEST(ImmersedTubeFree, WithoutParticlesTheTubeFallsAndTheMeshFollows) {
   EXPECT_LE(std::abs(number_after(report, R"(in vacuum [0-9.]+ mm: ([-+0-9.]+)%)")), 3.0)
       << "the drop until the first wall contact against free fall [%]";
   EXPECT_LE(number_after(report, R"(without wall contact ([-+0-9.eE]+) m g dt)"), 1e-6);
-  EXPECT_GT(number_after(report, R"(largest upward speed after the contact ([0-9.]+) m/s)"), 0.5);
+  EXPECT_LE(number_after(report, R"(within ([0-9.]+) of the input restitution)"), 0.03)
+      << "the bounce off the distributor against the body input's restitution";
+  EXPECT_EQ(check.exit_code, 0) << report;
+  keep_if_failed(dir, HasFailure(), "immersed_tube");
+}
+
+// Thrown sideways at 0.6 m/s, the tube hits the right wall, the distributor, the left
+// wall and the distributor again: the mesh squeezes and holds it at the side walls as
+// at the distributor, and each bounce gives back the input restitution.
+TEST(ImmersedTubeFree, ThrownSidewaysItBouncesBetweenTheWalls) {
+  const fs::path dir = copy_tube_case("immersed_tube_free", "gas_walls");
+  const PfcRun run = run_pfc(dir / "case_gas_walls.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  const PfcRun check = run_check(dir, "case_gas_walls.yaml");
+  const std::string& report = check.output;
+  EXPECT_NE(report.find("4 bounce(s), off the right wall, distributor, left wall, distributor"), std::string::npos)
+      << report;
+  EXPECT_GT(number_after(report, R"(held short of the left wall in (\d+) windows)"), 0) << report;
+  EXPECT_GT(number_after(report, R"(the right wall in (\d+) windows)"), 0) << report;
+  EXPECT_LE(number_after(report, R"(in the (?:\d+) windows it followed ([-+0-9.eE]+) m)"), 1e-9)
+      << "distance between the mesh's tube and the tube's pose [m]";
+  EXPECT_LE(number_after(report, R"(within ([0-9.]+) of the input restitution)"), 0.03);
   EXPECT_EQ(check.exit_code, 0) << report;
   keep_if_failed(dir, HasFailure(), "immersed_tube");
 }
