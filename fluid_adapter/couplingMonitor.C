@@ -21,7 +21,8 @@ CouplingMonitor::CouplingMonitor(const std::string& path) {
                "newton_relative_error,p_initial_residual,seconds_fluid,seconds_locate,seconds_forces,"
                "seconds_openfoam,seconds_coupling_models,seconds_client_wait,seconds_client_send,clock_window_start,"
                "clock_window_end,continuity_error,max_non_orthogonality,max_skewness,min_cell_volume,seconds_body,"
-               "body_x,body_y,body_z,body_gap,body_frozen,body_Fx,body_Fy,body_Fz,body_Tx,body_Ty,body_Tz\n");
+               "body_x,body_y,body_z,body_gap,body_frozen,body_Fx,body_Fy,body_Fz,body_Tx,body_Ty,body_Tz,max_courant,"
+               "p_corrector_residual\n");
 }
 
 CouplingMonitor::~CouplingMonitor() {
@@ -30,11 +31,12 @@ CouplingMonitor::~CouplingMonitor() {
 
 void CouplingMonitor::write(double time, unsigned long window, const CouplingReport& r, double pressure_drop,
                             double pressure_residual, double seconds_fluid, const WindowTimings& t,
-                            double continuity_error, const MeshQualityReport& q, const BodyReport& b) {
+                            double continuity_error, const MeshQualityReport& q, const BodyReport& b,
+                            const SolutionReport& solution) {
   std::fprintf(file_,
                "%.9g,%lu,%zu,%zu,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3e,%.3e,%.6g,%.6g,%.6g,"
                "%.6e,%.6e,%.6e,%.6e,%.9f,%.9f,%.3e,%.6g,%.6g,%.6g,%.6e,%.12g,%.12g,%.12g,%.9g,%d,%.9g,%.9g,%.9g,"
-               "%.9g,%.9g,%.9g\n",
+               "%.9g,%.9g,%.9g,%.6g,%.3e\n",
                time, window, r.particles, r.outside, r.near_boundary, r.particle_volume, r.deposited_volume,
                r.moved_volume, r.max_solid_fraction, pressure_drop, r.drag_sum.x(), r.drag_sum.y(), r.drag_sum.z(),
                r.fluid_source_sum.x(), r.fluid_source_sum.y(), r.fluid_source_sum.z(), r.newton_relative_error,
@@ -42,7 +44,8 @@ void CouplingMonitor::write(double time, unsigned long window, const CouplingRep
                t.seconds_coupling_models, t.seconds_client_wait, t.seconds_client_send, clock_seconds(t.started),
                clock_seconds(t.finished), continuity_error, q.max_non_orthogonality, q.max_skewness, q.min_volume,
                t.seconds_body, b.centre.x(), b.centre.y(), b.centre.z(), b.gap, b.frozen ? 1 : 0, b.force.x(),
-               b.force.y(), b.force.z(), b.torque.x(), b.torque.y(), b.torque.z());
+               b.force.y(), b.force.z(), b.torque.x(), b.torque.y(), b.torque.z(), solution.max_courant,
+               solution.corrector_residual);
   std::fflush(file_);
 }
 

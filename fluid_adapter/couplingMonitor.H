@@ -29,13 +29,24 @@ struct WindowTimings {
   std::chrono::steady_clock::time_point started, finished;  // next_window() returned / finish_window() returned
 };
 
+// How well a window's fluid steps were solved, beyond the linear solvers' own
+// checks: the largest Courant number (interstitial velocity relative to the
+// moving mesh) over the window's steps, and the largest initial residual of the
+// last PISO corrector's first pressure solve. Where that residual stays near
+// the first corrector's, the correctors are not converging the step (a
+// Courant number far above 1 in some cells is the usual cause).
+struct SolutionReport {
+  double max_courant = 0;
+  double corrector_residual = 0;
+};
+
 class CouplingMonitor {
  public:
   explicit CouplingMonitor(const std::string& path);
   ~CouplingMonitor();
   void write(double time, unsigned long window, const CouplingReport& r, double pressure_drop,
              double pressure_residual, double seconds_fluid, const WindowTimings& timings, double continuity_error,
-             const MeshQualityReport& mesh_quality, const BodyReport& body);
+             const MeshQualityReport& mesh_quality, const BodyReport& body, const SolutionReport& solution);
 
  private:
   std::FILE* file_ = nullptr;

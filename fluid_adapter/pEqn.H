@@ -129,6 +129,10 @@ while (pimple.correctNonOrthogonal())
     const SolverPerformance<scalar> pressureSolve(pEqn.solve());
     pfc::fluid::checkLinearSolve(pressureSolve, w.index, runTime.value());
     pressureResidual = pressureSolve.initialResidual();
+    if (pimple.corrNonOrtho() == 1)
+    {
+        correctorResidual = pressureSolve.initialResidual();   // this corrector's first solve
+    }
 
     if (pimple.finalNonOrthogonalIter())
     {

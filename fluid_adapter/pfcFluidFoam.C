@@ -222,6 +222,8 @@ int main(int argc, char *argv[])
         std::vector<double> forces, implicitColumns;
         pfc::client::Window w;
         scalar pressureResidual = 0;
+        scalar correctorResidual = 0;   // the initial residual of a PISO corrector's first pressure solve
+        pfc::fluid::SolutionReport solution;
         // sum over cells of |ddt(eps) + div(phi relative to the mesh)| V / total V, times dt
         // (OpenFOAM's continuityErrs): largest over the window's steps.
         scalar continuityError = 0;
@@ -276,6 +278,7 @@ int main(int argc, char *argv[])
 
             const auto fluidStarted = Clock::now();
             continuityError = 0;
+            solution = pfc::fluid::SolutionReport();
             for (int s = 0; s < w.substeps; ++s)
             {
                 t0 = Clock::now();
@@ -312,6 +315,16 @@ int main(int argc, char *argv[])
                     }
                 }
                 if (plate) plateInflowError = max(plateInflowError, plate->meanInflowError());
+                solution.corrector_residual = max(solution.corrector_residual, correctorResidual);
+                {
+                    // OpenFOAM's CourantNo.H with the interstitial flux relative to the mesh.
+                    const scalarField sumPhi(fvc::surfaceSum(mag(phi/voidfractionf))().primitiveField());
+                    solution.max_courant = max
+                    (
+                        solution.max_courant,
+                        0.5*gMax(sumPhi/mesh.V().field())*runTime.deltaTValue()
+                    );
+                }
                 {
                     // phi is relative to the mesh motion here (pEqn.H).
                     const volScalarField contErr(fvc::ddt(voidfraction) + fvc::div(phi));
@@ -404,7 +417,7 @@ int main(int argc, char *argv[])
             timings.seconds_client_send += std::chrono::duration<double>(timings.finished - t0).count();
             // After the ack, so that writing the monitors overlaps the next participant's work.
             monitor.write(runTime.value(), w.index, report, drop, pressureResidual, secondsFluid, timings,
-                          continuityError, meshQuality.report(), body.report());
+                          continuityError, meshQuality.report(), body.report(), solution);
         }
         runTime.writeNow();
         Info<< "End\n" << endl;

@@ -7,6 +7,8 @@
 // inputs the condition refuses are tested here too.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "solver_test_support.hpp"
 
 using namespace pfc::test;
@@ -25,6 +27,20 @@ TEST(DistributorSplit, PlateSharesTheFlowAsItsLawAndPoiseuilleSay) {
   EXPECT_LE(mean, 1e-9) << "mean inflow against meanVelocity, relative";
   EXPECT_LE(law, 1e-9) << "plate law on the faces, relative to meanVelocity";
   EXPECT_EQ(check.exit_code, 0) << report;
+
+  // The monitors' Courant number: the largest cell is in the middle of channel A,
+  // where plane Poiseuille flow, 6 u (eta - eta^2) across eta = y/h, averages
+  // 1.48 u over the cell from eta 0.4 to 0.5 (10 cells across), with u = u_A =
+  // meanVelocity + (u_A - u_B)/2; the fluxes go along the channel, so
+  // Co = 0.5 sum|phi| dt/V = u_cell dt / dx, dx = 2 mm, dt = 5 ms. Within 5%: the
+  // split itself is within 2% of dP/(R + k), and the discrete profile's cell value
+  // is nearer the point value at the cell's centre (1.485 u) than the mean.
+  const auto monitors = read_csv(dir / "fluid" / "postProcessing" / "pfc" / "monitors.csv");
+  const double u_a = 0.01 + 0.5 * 2.5e-3, cell_mean = 6 * ((0.125 - 0.125 / 3) - (0.08 - 0.064 / 3)) / 0.1;
+  const double courant = monitors.column("max_courant").back(), expected = cell_mean * u_a * 5e-3 / 2e-3;
+  std::printf("largest Courant number %.5f, Poiseuille's %.5f: %+.2f%%\n", courant, expected,
+              100 * (courant / expected - 1));
+  EXPECT_NEAR(courant, expected, 0.05 * expected) << "largest Courant number of the last window";
   keep_if_failed(dir, HasFailure(), "distributor_split");
 }
 

@@ -27,8 +27,12 @@ Patches: inlet (z = 0), outlet (z = H), sideWalls (x = 0 and W), frontBack
 The vertex numbering, the patch sorting and the writer are
 cases/common/blockmesh.py's (mesh/blockmesh.py links to it).
 
-Usage: make_blockmesh.py [--out FILE]   (default: fluid/system/blockMeshDict
-next to this folder)"""
+Usage: make_blockmesh.py [--out FILE] [--refine F]
+  --out     default: fluid/system/blockMeshDict next to this folder
+  --refine  multiplies the cells along the square's half faces, across the
+            side blocks, below and above the square by F (rounded): a finer
+            mesh in the x-z plane for a convergence study; the depth's cells
+            and the O-grid's radial cells stay as they are"""
 import argparse
 import math
 import pathlib
@@ -59,11 +63,12 @@ def radial_grading(length):
     return blockmesh.geometric_ratio(length, FIRST_CELL, N_RADIAL) ** (N_RADIAL - 1)
 
 
-def build():
+def build(refine=1.0):
     xs = [0.0, XC - A, XC, XC + A, W]
     zs = [0.0, ZC - A, ZC, ZC + A, H]
-    nx = [N_SIDE, N_HALF, N_HALF, N_SIDE]
-    nz = [N_BELOW, N_HALF, N_HALF, N_ABOVE]
+    n_half, n_side, n_below, n_above = (max(1, round(refine * n)) for n in (N_HALF, N_SIDE, N_BELOW, N_ABOVE))
+    nx = [n_side, n_half, n_half, n_side]
+    nz = [n_below, n_half, n_half, n_above]
     ys = [0.0, DEPTH]
     mesh = blockmesh.BlockMesh()
 
@@ -129,8 +134,8 @@ def build():
     return mesh, patches, radial
 
 
-def write(path):
-    mesh, patches, radial = build()
+def write(path, refine=1.0):
+    mesh, patches, radial = build(refine)
     types = {"inlet": "patch", "outlet": "patch", "sideWalls": "wall", "frontBack": "wall", "tube": "wall"}
     shortest, longest = min(radial), max(radial)
     mesh.write(path, [
@@ -150,8 +155,11 @@ def main():
     here = pathlib.Path(__file__).absolute().parent
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--out", default=str(here.parent / "fluid/system/blockMeshDict"))
+    parser.add_argument("--refine", type=float, default=1.0)
     args = parser.parse_args()
-    cells = write(args.out)
+    if args.refine <= 0:
+        parser.error(f"--refine {args.refine:g}: the factor must be positive")
+    cells = write(args.out, args.refine)
     print(f"{args.out}: {cells} cells, tube R = {R} m at ({XC}, {ZC}), first radial cell {FIRST_CELL} m")
 
 
