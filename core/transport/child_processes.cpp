@@ -58,9 +58,14 @@ std::optional<std::string> ChildProcesses::ended(int i) {
     c.done = true;
     c.status = status;
   }
-  if (WIFSIGNALED(c.status))
-    return fmt::format("(pid {}) was killed by signal {} ({})", c.pid, WTERMSIG(c.status),
-                       sigabbrev_np(WTERMSIG(c.status)) ? sigabbrev_np(WTERMSIG(c.status)) : "?");
+  if (WIFSIGNALED(c.status)) {
+    const int sig = WTERMSIG(c.status);
+    // A solver killed by SIGFPE (OpenFOAM traps floating-point exceptions) has
+    // nearly always diverged: say so, since the signal's name alone does not.
+    const char* why = sig == SIGFPE ? ", a floating-point exception: its solution has most likely diverged" : "";
+    return fmt::format("(pid {}) was killed by signal {} ({}{})", c.pid, sig,
+                       sigabbrev_np(sig) ? sigabbrev_np(sig) : "?", why);
+  }
   return fmt::format("(pid {}) exited with code {}", c.pid, WEXITSTATUS(c.status));
 }
 
