@@ -180,6 +180,12 @@ class Mesh:
         self.columns_xz = np.array([self.centres[c][[0, 2]] for c in owners])
         self.volumes = cell_volumes(self)
 
+    def floor_area(self):
+        """The bed's cross-section, width times depth, of the reference mesh's bounds
+        (the walls do not move): the area its pressure drop acts on."""
+        lo, hi = self.points0.min(axis=0), self.points0.max(axis=0)
+        return (hi[0] - lo[0]) * (hi[1] - lo[1])
+
     def depth_mean(self, cell_values):
         """Volume-weighted mean over the cells of each column."""
         num = np.bincount(self.column, weights=cell_values * self.volumes, minlength=self.n_columns)
