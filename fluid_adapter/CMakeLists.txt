@@ -5,6 +5,7 @@ openfoam_add_application(pfcFluidFoam
     pfcFluidFoam.C
     particleCoupling.C
     explicitDragLimit.C
+    extraCorrectors.C
     couplingMonitor.C
     bodyCoupling.C
     pfcBodyStretch.C

@@ -22,7 +22,7 @@ CouplingMonitor::CouplingMonitor(const std::string& path) {
                "seconds_openfoam,seconds_coupling_models,seconds_client_wait,seconds_client_send,clock_window_start,"
                "clock_window_end,continuity_error,max_non_orthogonality,max_skewness,min_cell_volume,seconds_body,"
                "body_x,body_y,body_z,body_gap,body_frozen,body_Fx,body_Fy,body_Fz,body_Tx,body_Ty,body_Tz,max_courant,"
-               "p_corrector_residual\n");
+               "p_corrector_residual,p_correctors\n");
 }
 
 CouplingMonitor::~CouplingMonitor() {
@@ -36,7 +36,7 @@ void CouplingMonitor::write(double time, unsigned long window, const CouplingRep
   std::fprintf(file_,
                "%.9g,%lu,%zu,%zu,%zu,%.9g,%.9g,%.9g,%.6g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.3e,%.3e,%.6g,%.6g,%.6g,"
                "%.6e,%.6e,%.6e,%.6e,%.9f,%.9f,%.3e,%.6g,%.6g,%.6g,%.6e,%.12g,%.12g,%.12g,%.9g,%d,%.9g,%.9g,%.9g,"
-               "%.9g,%.9g,%.9g,%.6g,%.3e\n",
+               "%.9g,%.9g,%.9g,%.6g,%.3e,%d\n",
                time, window, r.particles, r.outside, r.near_boundary, r.particle_volume, r.deposited_volume,
                r.moved_volume, r.max_solid_fraction, pressure_drop, r.drag_sum.x(), r.drag_sum.y(), r.drag_sum.z(),
                r.fluid_source_sum.x(), r.fluid_source_sum.y(), r.fluid_source_sum.z(), r.newton_relative_error,
@@ -45,7 +45,7 @@ void CouplingMonitor::write(double time, unsigned long window, const CouplingRep
                clock_seconds(t.finished), continuity_error, q.max_non_orthogonality, q.max_skewness, q.min_volume,
                t.seconds_body, b.centre.x(), b.centre.y(), b.centre.z(), b.gap, b.frozen ? 1 : 0, b.force.x(),
                b.force.y(), b.force.z(), b.torque.x(), b.torque.y(), b.torque.z(), solution.max_courant,
-               solution.corrector_residual);
+               solution.corrector_residual, solution.correctors);
   std::fflush(file_);
 }
 

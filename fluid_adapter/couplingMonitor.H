@@ -38,6 +38,7 @@ struct WindowTimings {
 struct SolutionReport {
   double max_courant = 0;
   double corrector_residual = 0;
+  int correctors = 0;  // the most PISO correctors a step took (extraCorrectors.H)
 };
 
 class CouplingMonitor {

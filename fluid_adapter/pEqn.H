@@ -156,9 +156,19 @@ while (pimple.correctNonOrthogonal())
             pEqn2.setReference(pRefCell, pRefValue);
             pfc::fluid::checkLinearSolve(pEqn2.solve(), w.index, runTime.value());
             const scalar inflow2 = plate->meanInflow();
-            PFC_ASSERT(inflow2 - inflow1 > SMALL*plate->meanVelocity(),
-                       "a higher plenum pressure must pass more gas: inflow {} m/s at plenum {}, {} m/s at {}",
-                       inflow1, plenum1, inflow2, plenum1 + plate->pressureDrop());
+            // On a converged step a higher plenum pressure passes more gas. When it
+            // does not, the step's solution has diverged (seen at Courant numbers
+            // near 90 in cells squeezed under a body): a setting to change, not a bug.
+            if (!(inflow2 - inflow1 > SMALL*plate->meanVelocity()))
+            {
+                throw pfc::UserError(fmt::format(
+                    "the fluid's solution diverged at sync point {} (t = {:.6g} s): on the distributor plate '{}' "
+                    "a plenum pressure raised from {:.6g} to {:.6g} m2/s2 passed {:.6g} m/s instead of more than "
+                    "{:.6g} m/s; postProcessing/pfc/monitors.csv has the windows before (max_courant, "
+                    "p_corrector_residual): raise nCorrectors (or maxCorrectors) in system/fvSolution, or shorten "
+                    "the window", w.index, runTime.value(), plate->patch().name().c_str(), plenum1,
+                    plenum1 + plate->pressureDrop(), inflow2, inflow1));
+            }
             const scalar lambda = (plate->meanVelocity() - inflow1)/(inflow2 - inflow1);
             pressureFlux += lambda*(pEqn2.flux() - pressureFlux);
             p == p1 + lambda*(p - p1);

@@ -39,6 +39,7 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "couplingMonitor.H"
 #include "meshQuality.H"
 #include "explicitDragLimit.H"
+#include "extraCorrectors.H"
 #include "linearSolveCheck.H"
 #include "particleCoupling.H"
 #include "pfc/client/participant.hpp"
@@ -176,6 +177,19 @@ int main(int argc, char *argv[])
         // Particles (a DEM) by default; a body case couples none unless it says
         // particles true (the body among particles).
         const bool withParticles = couplingProperties.getOrDefault<bool>("particles", !body.present());
+        const pfc::fluid::ExtraCorrectors extraCorrectors
+        (
+            pimple.dict().getOrDefault<label>("nCorrectors", 1),
+            pimple.dict().getOrDefault<label>("maxCorrectors", -1),
+            pimple.dict().getOrDefault<scalar>("correctorTolerance", -1),
+            (runTime.path()/runTime.system()/"fvSolution").c_str()
+        );
+        if (extraCorrectors.enabled())
+        {
+            Info<< "pfcFluidFoam: PISO correctors: nCorrectors, then more while a corrector's first pressure "
+                << "solve starts above " << extraCorrectors.tolerance() << ", up to " << extraCorrectors.max()
+                << " (PIMPLE maxCorrectors, correctorTolerance)" << nl << endl;
+        }
         pfc::fluid::MeshQuality meshQuality(couplingProperties);
         meshQuality.measure(mesh);
         meshQuality.check(0, runTime.value());
@@ -309,10 +323,19 @@ int main(int argc, char *argv[])
                 while (pimple.loop())
                 {
                     #include "UEqn.H"
+                    int correctors = 0;
                     while (pimple.correct())
                     {
                         #include "pEqn.H"
+                        ++correctors;
                     }
+                    // Beyond nCorrectors while the step is not converged (extraCorrectors.H).
+                    while (extraCorrectors.another(correctors, correctorResidual))
+                    {
+                        #include "pEqn.H"
+                        ++correctors;
+                    }
+                    solution.correctors = std::max(solution.correctors, correctors);
                 }
                 if (plate) plateInflowError = max(plateInflowError, plate->meanInflowError());
                 solution.corrector_residual = max(solution.corrector_residual, correctorResidual);
