@@ -22,7 +22,6 @@ ExtraCorrectors::ExtraCorrectors(const int n_correctors, const int max_corrector
     throw UserError(fmt::format("{}: PIMPLE correctorTolerance {:g} without maxCorrectors above nCorrectors {}: "
                                 "it would do nothing; give maxCorrectors, e.g. maxCorrectors {};",
                                 file, tolerance, n_, 3 * n_));
-  if (max_ == n_) tolerance_ = 0;
 }
 
 }  // namespace pfc::fluid
