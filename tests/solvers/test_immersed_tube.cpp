@@ -18,7 +18,10 @@
 //    the tube (about 30 s): the tube falls through the air as in vacuum within 3%,
 //    the mesh follows it to round-off and freezes only near the distributor, the tube
 //    bounces, its momentum balances per window; thrown sideways (about 35 s), it
-//    bounces off both side walls and the distributor.
+//    bounces off both side walls and the distributor;
+//  - the fixed tube in a packed bed that does not move (cases/tube_packed_bed, about
+//    20 s): the gas's force on the tube against potential (Darcy) flow past a
+//    cylinder between two walls.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -55,7 +58,7 @@ fs::path copy_tube_case(const std::string& name, const std::string& tag) {
              [](const fs::path& p) { return p.filename() != "blockMeshDict"; });
   copy_files(src / "fluid" / "constant", dir / "fluid" / "constant", [](const fs::path&) { return true; });
   for (const char* script : {"check", "mesh/make_blockmesh.py", "dem/make_tube_stl.py"})
-    fs::permissions(dir / script, fs::perms::owner_exec, fs::perm_options::add);
+    if (fs::exists(dir / script)) fs::permissions(dir / script, fs::perms::owner_exec, fs::perm_options::add);
   return dir;
 }
 
@@ -143,4 +146,27 @@ TEST(ImmersedTubeFree, ThrownSidewaysItBouncesBetweenTheWalls) {
   EXPECT_LE(number_after(report, R"(within ([0-9.]+) of the input restitution)"), 0.03);
   EXPECT_EQ(check.exit_code, 0) << report;
   keep_if_failed(dir, HasFailure(), "immersed_tube");
+}
+
+// A packed bed that does not move (64,928 spheres on a lattice in LIGGGHTS, no time
+// integration) with air at Re_p = 1: the drag is linear, so the pressure is harmonic
+// and the tube carries 2 G V / (1 - pi^2 a^2 / (12 h^2)), twice the far field's
+// gradient times its volume and more for the walls (README.md of the case). The
+// check also compares the pressure drop the tube adds to the bed's.
+TEST(TubeInPackedBed, TheGasForceIsPotentialFlowPastACylinderBetweenWalls) {
+  const fs::path dir = copy_tube_case("tube_packed_bed", "darcy");
+  const PfcRun run = run_pfc(dir / "case.yaml");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+
+  const PfcRun check = run_check(dir, "case.yaml");
+  const std::string& report = check.output;
+  const double measured = number_after(report, R"(F / \(G V\) = ([0-9.]+) measured)");
+  const double reference = number_after(report, R"(measured, ([0-9.]+) potential flow between the walls)");
+  EXPECT_NEAR(reference, 2.0 / (1.0 - 3.14159265358979 * 3.14159265358979 * (12.0 / 44.0) * (12.0 / 44.0) / 12.0),
+              1e-4);
+  EXPECT_NEAR(measured / reference, 1.0, 0.05) << "the tube's force over its volume and the far field's gradient";
+  EXPECT_LE(std::abs(number_after(report, R"(the tube's own pressure drop .*? Pa \(([-+0-9.]+)%)")), 5.0) << report;
+  EXPECT_LE(number_after(report, R"(differ by ([0-9.]+)%)"), 1.0) << "the far field's gradient below and above";
+  EXPECT_EQ(check.exit_code, 0) << report;
+  keep_if_failed(dir, HasFailure(), "tube_packed_bed");
 }

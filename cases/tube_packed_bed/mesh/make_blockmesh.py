@@ -1,0 +1,1 @@
+../../immersed_tube_fixed/mesh/make_blockmesh.py

@@ -1,0 +1,1 @@
+../immersed_tube_fixed/tube_bed.py
