@@ -6,6 +6,7 @@ openfoam_add_application(pfcFluidFoam
     particleCoupling.C
     explicitDragLimit.C
     extraCorrectors.C
+    divergenceGuard.C
     couplingMonitor.C
     bodyCoupling.C
     pfcBodyStretch.C

@@ -39,6 +39,7 @@ Monitors: postProcessing/pfc/monitors.csv. Fields: voidfraction, U, p (kinematic
 #include "couplingMonitor.H"
 #include "meshQuality.H"
 #include "explicitDragLimit.H"
+#include "divergenceGuard.H"
 #include "extraCorrectors.H"
 #include "linearSolveCheck.H"
 #include "particleCoupling.H"
@@ -190,6 +191,15 @@ int main(int argc, char *argv[])
                 << "solve starts above " << extraCorrectors.tolerance() << ", up to " << extraCorrectors.max()
                 << " (PIMPLE maxCorrectors, correctorTolerance)" << nl << endl;
         }
+        const pfc::fluid::DivergenceGuard divergenceGuard
+        (
+            pimple.dict().getOrDefault<scalar>
+            (
+                "maxContinuityError",
+                pfc::fluid::DivergenceGuard::kDefaultMaxContinuityError
+            ),
+            (runTime.path()/runTime.system()/"fvSolution").c_str()
+        );
         pfc::fluid::MeshQuality meshQuality(couplingProperties);
         meshQuality.measure(mesh);
         meshQuality.check(0, runTime.value());
@@ -351,11 +361,11 @@ int main(int argc, char *argv[])
                 {
                     // phi is relative to the mesh motion here (pEqn.H).
                     const volScalarField contErr(fvc::ddt(voidfraction) + fvc::div(phi));
-                    continuityError = max
-                    (
-                        continuityError,
-                        runTime.deltaTValue()*gSum(mag(contErr.primitiveField())*mesh.V().field())/gSum(mesh.V().field())
-                    );
+                    const scalar stepError =
+                        runTime.deltaTValue()*gSum(mag(contErr.primitiveField())*mesh.V().field())/gSum(mesh.V().field());
+                    continuityError = max(continuityError, stepError);
+                    // Before the step's fields are written (divergenceGuard.H).
+                    divergenceGuard.check(stepError, solution.max_courant, w.index, runTime.value());
                 }
                 runTime.write();
                 timings.seconds_openfoam += secondsSince(t0);
