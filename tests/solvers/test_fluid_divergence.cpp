@@ -51,8 +51,7 @@ TEST(FluidDivergence, ADistributorPlateWhosePlenumPressurePassesLessGasStopsTheR
   const PfcRun r = run_pfc(dir / "case.yaml");
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("the fluid's solution diverged at sync point 1"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("on the distributor plate 'inlet' a plenum pressure raised"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("on the distributor plate 'inlet' a plenum pressure raised"), std::string::npos) << r.output;
 }
 
 TEST(FluidDivergence, AMaxContinuityErrorNotAboveZeroIsRefused) {
@@ -60,6 +59,5 @@ TEST(FluidDivergence, AMaxContinuityErrorNotAboveZeroIsRefused) {
   edit(dir / "fluid" / "system" / "fvSolution", R"(nCorrectors\s+2;)", "nCorrectors 2; maxContinuityError 0;");
   const PfcRun r = run_pfc(dir / "case.yaml");
   EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("fvSolution: PIMPLE maxContinuityError 0 must be above 0"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("fvSolution: PIMPLE maxContinuityError 0 must be above 0"), std::string::npos) << r.output;
 }
