@@ -1,7 +1,5 @@
 #include "divergenceGuard.H"
 
-#include <cmath>
-
 #include <fmt/format.h>
 
 #include "pfc/core/user_error.hpp"

@@ -178,12 +178,14 @@ int main(int argc, char *argv[])
         // Particles (a DEM) by default; a body case couples none unless it says
         // particles true (the body among particles).
         const bool withParticles = couplingProperties.getOrDefault<bool>("particles", !body.present());
+        // The file the PIMPLE keys below come from, for their error messages.
+        const std::string fvSolutionFile = (runTime.path()/runTime.system()/"fvSolution").c_str();
         const pfc::fluid::ExtraCorrectors extraCorrectors
         (
             pimple.dict().getOrDefault<label>("nCorrectors", 1),
             pimple.dict().getOrDefault<label>("maxCorrectors", -1),
             pimple.dict().getOrDefault<scalar>("correctorTolerance", -1),
-            (runTime.path()/runTime.system()/"fvSolution").c_str()
+            fvSolutionFile
         );
         if (extraCorrectors.enabled())
         {
@@ -198,7 +200,7 @@ int main(int argc, char *argv[])
                 "maxContinuityError",
                 pfc::fluid::DivergenceGuard::kDefaultMaxContinuityError
             ),
-            (runTime.path()/runTime.system()/"fvSolution").c_str()
+            fvSolutionFile
         );
         pfc::fluid::MeshQuality meshQuality(couplingProperties);
         meshQuality.measure(mesh);
@@ -402,7 +404,7 @@ int main(int argc, char *argv[])
                     "the distributor plate's mean inflow missed meanVelocity by {:.3g}% by sync point {} (t = {:.9g} "
                     "s): its plenum pressure is solved with p and is as exact as p's solutions; tighten p's "
                     "tolerance in {}", 100*plateInflowError, w.index, w.time,
-                    (runTime.path()/runTime.system()/"fvSolution").c_str());
+                    fvSolutionFile);
                 Warning<< "participant '" << participant->name().c_str() << "': " << plateWarning.c_str() << endl;
             }
             pfc::protocol::EndReport endReport;
